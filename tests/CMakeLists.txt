@@ -1,0 +1,15 @@
+include(GoogleTest)
+
+# Every unit test folder builds one gtest executable; every benchmarks folder Google Benchmark executables.
+foreach(component common geometry trajectory_estimator ball_detector scene nav_fuser camera_driver robot_sim recorder launcher)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${component}/CMakeLists.txt)
+    add_subdirectory(unit/${component})
+  endif()
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/${component}/CMakeLists.txt)
+    add_subdirectory(benchmarks/${component})
+  endif()
+endforeach()
+
+if(MSL_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
+  add_subdirectory(integration)
+endif()
