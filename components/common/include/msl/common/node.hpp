@@ -1,0 +1,223 @@
+// The one DDS runtime every process uses: a participant, typed publishers and subscriptions with ROS 2 naming
+// and QoS, readers and timers served on the node's own thread (a WaitSet, so user callbacks never run on Fast
+// DDS threads), a /diagnostics heartbeat and an orderly shutdown.
+#pragma once
+
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "msl/common/log.hpp"
+#include "msl/common/params.hpp"
+#include "msl/common/time.hpp"
+#include "msl/common/topics.hpp"
+
+namespace msl::runtime {
+
+/// How a node joins DDS. Parameters under `node.` in every component's YAML (declare_node_options).
+struct NodeOptions {
+  std::string name;                   ///< node name; participant name and diagnostics name
+  std::string ns;                     ///< ROS namespace, e.g. "/robot1" ("" = none)
+  int domain_id = 0;                  ///< DDS domain; default ROS_DOMAIN_ID when set
+  std::string transport = "default";  ///< default (SHM + UDPv4) | udp | shm | profile (XML default)
+  bool localhost_only = false;        ///< UDP on 127.0.0.1 only
+  std::uint32_t shm_segment_bytes =
+      16u << 20;  ///< SHM segment; 1 MB images need far more than the 512 KiB default
+  std::uint32_t udp_buffer_bytes = 4u << 20;  ///< UDP socket buffers; 4 MiB keeps 640x480 frames at 30 fps
+  double diagnostics_period_s = 1.0;          ///< /diagnostics heartbeat period
+};
+
+/// Declares the `node.*` parameters bound to `options` (defaults: the struct's, domain from ROS_DOMAIN_ID).
+void declare_node_options(params::ParameterSet& params, NodeOptions* options);
+
+/// Standard process start: parses `--config FILE`, repeated `--set key=value`, `--help`; loads the component
+/// parameters plus `node.*`. Returns an exit code when the process should stop now (help printed: 0; bad
+/// arguments or configuration: 2, with the reason on stderr), std::nullopt to go on.
+std::optional<int> load_parameters(int argc, char** argv, params::ParameterSet& params, NodeOptions* options);
+
+/// diagnostic_msgs/DiagnosticStatus levels.
+enum class Level : std::uint8_t { kOk = 0, kWarn = 1, kError = 2, kStale = 3 };
+
+/// The node's status and counters, published by the heartbeat. Use from the node thread only.
+class Diagnostics {
+ public:
+  void set_status(Level level, std::string message);
+  void set(const std::string& key, std::string value);
+  void increment(const std::string& key, std::uint64_t n = 1);
+  std::uint64_t counter(const std::string& key) const;
+  Level level() const { return level_; }
+  const std::string& message() const { return message_; }
+  const std::map<std::string, std::string>& values() const { return values_; }
+
+ private:
+  Level level_ = Level::kOk;
+  std::string message_ = "starting";
+  std::map<std::string, std::string> values_;
+  std::map<std::string, std::uint64_t> counters_;
+  friend class Node;
+};
+
+/// Metadata of a received sample.
+struct SampleMeta {
+  TimeNs source_time = 0;     ///< writer's source timestamp
+  TimeNs reception_time = 0;  ///< local reception timestamp
+};
+
+template <class PubSubType>
+class Publisher {
+ public:
+  using Message = typename PubSubType::type;
+  explicit Publisher(eprosima::fastdds::dds::DataWriter* writer) : writer_(writer) {}
+  /// Writes one sample; false (and counted) when DDS refuses it.
+  bool publish(const Message& message) {
+    const bool ok = writer_->write(const_cast<Message*>(&message));
+    ok ? ++published_ : ++failed_;
+    return ok;
+  }
+  /// Number of matched subscriptions right now.
+  int matched() const {
+    eprosima::fastdds::dds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.current_count;
+  }
+  std::uint64_t published() const { return published_; }
+  std::uint64_t failed() const { return failed_; }
+
+ private:
+  eprosima::fastdds::dds::DataWriter* writer_;
+  std::uint64_t published_ = 0;
+  std::uint64_t failed_ = 0;
+};
+
+class Node {
+ public:
+  explicit Node(NodeOptions options);
+  ~Node();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  /// A publisher on ROS topic `name` (under the node namespace) with the topic's QoS.
+  template <class PubSubType>
+  std::shared_ptr<Publisher<PubSubType>> create_publisher(const std::string& name, const Qos& qos) {
+    auto* writer = make_writer(name, qos, std::make_unique<PubSubType>());
+    return std::make_shared<Publisher<PubSubType>>(writer);
+  }
+  template <class PubSubType>
+  std::shared_ptr<Publisher<PubSubType>> create_publisher(const TopicSpec& topic) {
+    return create_publisher<PubSubType>(topic.name, topic.qos);
+  }
+
+  /// Calls `callback` on the node thread (inside spin) for every sample received on ROS topic `name`.
+  template <class PubSubType>
+  void create_subscription(
+      const std::string& name, const Qos& qos,
+      std::function<void(const typename PubSubType::type&, const SampleMeta&)> callback) {
+    auto sub = std::make_unique<TypedSubscription<PubSubType>>(std::move(callback));
+    sub->reader = make_reader(name, qos, std::make_unique<PubSubType>());
+    add_subscription(std::move(sub));
+  }
+  template <class PubSubType>
+  void create_subscription(
+      const TopicSpec& topic,
+      std::function<void(const typename PubSubType::type&, const SampleMeta&)> callback) {
+    create_subscription<PubSubType>(topic.name, topic.qos, std::move(callback));
+  }
+
+  /// Calls `callback` on the node thread every `period_s` seconds (wall clock), first after one period.
+  void create_timer(double period_s, std::function<void()> callback);
+
+  /// Serves subscriptions and timers until request_shutdown(); then publishes a final diagnostics status.
+  void spin();
+  /// Serves what is ready, waiting at most `timeout`; false once shutdown was requested.
+  bool spin_once(std::chrono::nanoseconds timeout);
+  /// Thread-safe (signal watcher, other threads): spin() returns soon after.
+  void request_shutdown();
+  bool ok() const { return !shutdown_.load(); }
+
+  Diagnostics& diagnostics() { return diagnostics_; }
+  const Logger& log() const { return log_; }
+  const NodeOptions& options() const { return options_; }
+  /// Wall clock (CLOCK_REALTIME) in ns: stamps for samples this node originates. Core code never calls it.
+  static TimeNs now();
+  /// The participant, for components that need raw DDS (the recorder).
+  eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
+  /// DDS topic name of a ROS topic under this node's namespace.
+  std::string topic_name(const std::string& ros_name) const { return dds_topic_name(options_.ns, ros_name); }
+  /// Publishes the diagnostics now (the heartbeat does it every period).
+  void publish_diagnostics();
+
+ private:
+  struct Subscription {
+    virtual ~Subscription() = default;
+    virtual std::size_t drain() = 0;
+    eprosima::fastdds::dds::DataReader* reader = nullptr;
+  };
+  template <class PubSubType>
+  struct TypedSubscription : Subscription {
+    using Message = typename PubSubType::type;
+    explicit TypedSubscription(std::function<void(const Message&, const SampleMeta&)> cb)
+        : callback(std::move(cb)) {}
+    std::size_t drain() override {
+      std::size_t n = 0;
+      eprosima::fastdds::dds::SampleInfo info;
+      while (reader->take_next_sample(&sample, &info) ==
+             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        ++n;
+        callback(sample, SampleMeta{to_ns(info.source_timestamp), to_ns(info.reception_timestamp)});
+      }
+      return n;
+    }
+    std::function<void(const Message&, const SampleMeta&)> callback;
+    Message sample;  // reused: images are not reallocated per frame
+  };
+  struct Timer {
+    std::chrono::steady_clock::duration period;
+    std::chrono::steady_clock::time_point next;
+    std::function<void()> callback;
+  };
+
+  static TimeNs to_ns(const eprosima::fastrtps::rtps::Time_t& t);
+  eprosima::fastdds::dds::Topic* find_or_create_topic(
+      const std::string& ros_name, std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type);
+  eprosima::fastdds::dds::DataWriter* make_writer(
+      const std::string& ros_name, const Qos& qos,
+      std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type);
+  eprosima::fastdds::dds::DataReader* make_reader(
+      const std::string& ros_name, const Qos& qos,
+      std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type);
+  void add_subscription(std::unique_ptr<Subscription> sub);
+
+  NodeOptions options_;
+  Logger log_;
+  Diagnostics diagnostics_;
+  std::atomic<bool> shutdown_{false};
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  eprosima::fastdds::dds::WaitSet waitset_;
+  eprosima::fastdds::dds::GuardCondition wake_;
+  std::vector<std::unique_ptr<Subscription>> subscriptions_;
+  std::vector<Timer> timers_;
+  struct DiagnosticsWriter;
+  std::unique_ptr<DiagnosticsWriter> diagnostics_writer_;
+};
+
+}  // namespace msl::runtime

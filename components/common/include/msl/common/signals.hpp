@@ -1,0 +1,36 @@
+// SIGINT/SIGTERM without a global handler: the signals are blocked in every thread (create this before any
+// DDS participant so Fast DDS threads inherit the mask) and one watcher thread receives them with sigwait().
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+namespace msl::runtime {
+
+class SignalWatcher {
+ public:
+  SignalWatcher();
+  ~SignalWatcher();
+  SignalWatcher(const SignalWatcher&) = delete;
+  SignalWatcher& operator=(const SignalWatcher&) = delete;
+
+  /// Called (on the watcher thread) at the first SIGINT or SIGTERM; a second one ends the process at once.
+  void on_signal(std::function<void(int)> callback);
+  /// The signal received, or 0.
+  int received() const { return received_.load(); }
+
+ private:
+  void run();
+  std::thread thread_;
+  std::mutex mutex_;
+  std::function<void(int)> callback_;
+  std::atomic<int> received_{0};
+  std::atomic<bool> stopping_{false};
+};
+
+/// Unblocks SIGINT/SIGTERM in a forked child before exec, so it gets default signal handling.
+void unblock_termination_signals();
+
+}  // namespace msl::runtime

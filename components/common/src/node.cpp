@@ -1,0 +1,286 @@
+#include "msl/common/node.hpp"
+
+#include <diagnostic_msgs/msg/DiagnosticArrayPubSubTypes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <unistd.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
+#include <cstdlib>
+#include <iostream>
+#include <stdexcept>
+
+#include "msl/common/ros_time.hpp"
+
+namespace msl::runtime {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+dds::DomainParticipantQos participant_qos(const NodeOptions& o) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  qos.name(qualified_name(o.ns, o.name));
+  // ROS 2 (Humble) reads the security enclave from USER_DATA.
+  const std::string enclave = "enclave=/;";
+  qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
+  if (o.transport == "profile") return qos;  // FASTRTPS_DEFAULT_PROFILES_FILE decides
+
+  auto& transport = qos.transport();
+  transport.use_builtin_transports = false;
+  transport.user_transports.clear();
+  if (o.transport == "default" || o.transport == "shm") {
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->segment_size(o.shm_segment_bytes);
+    transport.user_transports.push_back(shm);
+  }
+  if (o.transport == "default" || o.transport == "udp") {
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->sendBufferSize = o.udp_buffer_bytes;
+    udp->receiveBufferSize = o.udp_buffer_bytes;
+    if (o.localhost_only) udp->interfaceWhiteList.emplace_back("127.0.0.1");
+    transport.user_transports.push_back(udp);
+  }
+  transport.send_socket_buffer_size = o.udp_buffer_bytes;
+  transport.listen_socket_buffer_size = o.udp_buffer_bytes;
+  return qos;
+}
+
+template <class EndpointQos>
+void apply(const Qos& q, EndpointQos& qos) {
+  qos.reliability().kind = q.reliability == Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS
+                                                                   : dds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = q.durability == Durability::kTransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                                      : dds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = static_cast<int32_t>(q.depth);
+  // Sequences (images) vary in size: grow the preallocated samples instead of sizing them for the worst case.
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  // Data-sharing pools can block a writer behind a slow reader and outlive a killed process in /dev/shm.
+  qos.data_sharing().off();
+}
+
+}  // namespace
+
+struct Node::DiagnosticsWriter {
+  std::shared_ptr<Publisher<diagnostic_msgs::msg::DiagnosticArrayPubSubType>> publisher;
+  std::string hardware_id;
+};
+
+void declare_node_options(params::ParameterSet& params, NodeOptions* o) {
+  if (const char* env = std::getenv("ROS_DOMAIN_ID"); env && *env) o->domain_id = std::atoi(env);
+  params.declare("node.namespace", &o->ns, "ROS namespace of every topic, e.g. /robot1");
+  params.declare("node.domain_id", &o->domain_id, "DDS domain id (default: ROS_DOMAIN_ID, else 0)")
+      .range(0, 232);
+  params.declare("node.transport", &o->transport, "DDS transports: default = shared memory + UDPv4")
+      .choices({"default", "udp", "shm", "profile"});
+  params.declare("node.localhost_only", &o->localhost_only, "UDP on the loopback interface only");
+  params.declare("node.shm_segment_bytes", &o->shm_segment_bytes, "shared-memory segment size [bytes]")
+      .range(1 << 16, 1 << 30);
+  params.declare("node.udp_buffer_bytes", &o->udp_buffer_bytes, "UDP socket buffer size [bytes]")
+      .range(1 << 16, 1 << 28);
+  params.declare("node.diagnostics_period_s", &o->diagnostics_period_s, "/diagnostics heartbeat period [s]")
+      .range(0.05, 60.0);
+}
+
+std::optional<int> load_parameters(int argc, char** argv, params::ParameterSet& params,
+                                   NodeOptions* options) {
+  if (options->name.empty()) options->name = params.component();
+  declare_node_options(params, options);
+  std::vector<std::string> overrides;
+  std::string config;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      std::cout << "usage: " << argv[0] << " [--config FILE] [--set key=value]...\n\n" << params.help();
+      return 0;
+    } else if ((arg == "--config" || arg == "--set") && i + 1 < argc) {
+      (arg == "--config" ? config = argv[++i] : overrides.emplace_back(argv[++i]));
+    } else if (arg.rfind("--config=", 0) == 0) {
+      config = arg.substr(9);
+    } else if (arg.rfind("--set=", 0) == 0) {
+      overrides.push_back(arg.substr(6));
+    } else {
+      std::cerr << params.component() << ": unknown argument '" << arg << "' (see --help)\n";
+      return 2;
+    }
+  }
+  try {
+    if (!config.empty()) params.load_file(config);
+    for (const auto& o : overrides) params.apply_override(o);
+    params.check_required();
+  } catch (const params::ParameterError& e) {
+    std::cerr << "configuration error: " << e.what() << "\n";
+    return 2;
+  }
+  return std::nullopt;
+}
+
+void Diagnostics::set_status(Level level, std::string message) {
+  level_ = level;
+  message_ = std::move(message);
+}
+void Diagnostics::set(const std::string& key, std::string value) { values_[key] = std::move(value); }
+void Diagnostics::increment(const std::string& key, std::uint64_t n) {
+  values_[key] = std::to_string(counters_[key] += n);
+}
+std::uint64_t Diagnostics::counter(const std::string& key) const {
+  auto it = counters_.find(key);
+  return it == counters_.end() ? 0 : it->second;
+}
+
+Node::Node(NodeOptions options)
+    : options_(std::move(options)), log_(qualified_name(options_.ns, options_.name)) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  participant_ = factory->create_participant(options_.domain_id, participant_qos(options_));
+  if (!participant_)
+    throw std::runtime_error("cannot create a DDS participant on domain " +
+                             std::to_string(options_.domain_id));
+  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create DDS publisher/subscriber");
+  waitset_.attach_condition(wake_);
+
+  diagnostics_writer_ = std::make_unique<DiagnosticsWriter>();
+  diagnostics_writer_->publisher =
+      create_publisher<diagnostic_msgs::msg::DiagnosticArrayPubSubType>(topics::kDiagnostics);
+  char host[256] = {};
+  gethostname(host, sizeof(host) - 1);
+  diagnostics_writer_->hardware_id = host;
+  create_timer(options_.diagnostics_period_s, [this] { publish_diagnostics(); });
+}
+
+Node::~Node() {
+  // Entities go before the participant; readers are detached from the WaitSet first.
+  for (auto& s : subscriptions_) {
+    waitset_.detach_condition(s->reader->get_statuscondition());
+    subscriber_->delete_datareader(s->reader);
+  }
+  subscriptions_.clear();
+  waitset_.detach_condition(wake_);
+  diagnostics_writer_.reset();
+  participant_->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+TimeNs Node::to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
+  return static_cast<TimeNs>(t.seconds()) * kNsPerSecond + static_cast<TimeNs>(t.nanosec());
+}
+
+TimeNs Node::now() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+dds::Topic* Node::find_or_create_topic(const std::string& ros_name,
+                                       std::unique_ptr<dds::TopicDataType> type) {
+  const std::string name = topic_name(ros_name);
+  const std::string type_name = type->getName();
+  if (!participant_->find_type(type_name).get()) {
+    dds::TypeSupport support(type.release());
+    if (support.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("cannot register DDS type " + type_name);
+  }
+  if (auto* existing = participant_->lookup_topicdescription(name)) {
+    if (existing->get_type_name() != type_name)
+      throw std::runtime_error("topic " + name + " already has type " + existing->get_type_name());
+    return dynamic_cast<dds::Topic*>(existing);
+  }
+  auto* topic = participant_->create_topic(name, type_name, dds::TOPIC_QOS_DEFAULT);
+  if (!topic) throw std::runtime_error("cannot create DDS topic " + name);
+  return topic;
+}
+
+dds::DataWriter* Node::make_writer(const std::string& ros_name, const Qos& qos,
+                                   std::unique_ptr<dds::TopicDataType> type) {
+  auto* topic = find_or_create_topic(ros_name, std::move(type));
+  dds::DataWriterQos wqos = publisher_->get_default_datawriter_qos();
+  apply(qos, wqos);
+  auto* writer = publisher_->create_datawriter(topic, wqos);
+  if (!writer) throw std::runtime_error("cannot create a DDS writer on " + topic->get_name());
+  return writer;
+}
+
+dds::DataReader* Node::make_reader(const std::string& ros_name, const Qos& qos,
+                                   std::unique_ptr<dds::TopicDataType> type) {
+  auto* topic = find_or_create_topic(ros_name, std::move(type));
+  dds::DataReaderQos rqos = subscriber_->get_default_datareader_qos();
+  apply(qos, rqos);
+  auto* reader = subscriber_->create_datareader(topic, rqos);
+  if (!reader) throw std::runtime_error("cannot create a DDS reader on " + topic->get_name());
+  return reader;
+}
+
+void Node::add_subscription(std::unique_ptr<Subscription> sub) {
+  auto& condition = sub->reader->get_statuscondition();
+  condition.set_enabled_statuses(dds::StatusMask::data_available());
+  waitset_.attach_condition(condition);
+  subscriptions_.push_back(std::move(sub));
+}
+
+void Node::create_timer(double period_s, std::function<void()> callback) {
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(period_s));
+  timers_.push_back(Timer{period, std::chrono::steady_clock::now() + period, std::move(callback)});
+}
+
+void Node::request_shutdown() {
+  shutdown_ = true;
+  wake_.set_trigger_value(true);
+}
+
+bool Node::spin_once(std::chrono::nanoseconds timeout) {
+  if (!ok()) return false;
+  auto now = std::chrono::steady_clock::now();
+  auto deadline = now + timeout;
+  for (const auto& t : timers_) deadline = std::min(deadline, t.next);
+  const auto wait = std::max(std::chrono::nanoseconds(0),
+                             std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now));
+  dds::ConditionSeq active;
+  waitset_.wait(active, eprosima::fastrtps::Duration_t(static_cast<int32_t>(wait.count() / 1000000000),
+                                                       static_cast<uint32_t>(wait.count() % 1000000000)));
+  // Drain every reader, not only the triggered ones: cheap, and no sample waits for the next wake-up.
+  for (auto& s : subscriptions_) s->drain();
+  now = std::chrono::steady_clock::now();
+  for (auto& t : timers_) {
+    if (now >= t.next) {
+      t.next += t.period;
+      if (t.next < now) t.next = now + t.period;  // skip missed ticks instead of bursting
+      t.callback();
+    }
+  }
+  return ok();
+}
+
+void Node::spin() {
+  if (diagnostics_.message_ == "starting") diagnostics_.set_status(Level::kOk, "running");
+  publish_diagnostics();
+  while (spin_once(std::chrono::milliseconds(100))) {
+  }
+  diagnostics_.set_status(Level::kStale, "shutting down");
+  publish_diagnostics();
+}
+
+void Node::publish_diagnostics() {
+  diagnostic_msgs::msg::DiagnosticArray array;
+  array.header().stamp(to_ros_time(now()));
+  diagnostic_msgs::msg::DiagnosticStatus status;
+  status.level(static_cast<std::uint8_t>(diagnostics_.level_));
+  status.name(qualified_name(options_.ns, options_.name));
+  status.message(diagnostics_.message_);
+  status.hardware_id(diagnostics_writer_->hardware_id);
+  for (const auto& [key, value] : diagnostics_.values_) {
+    diagnostic_msgs::msg::KeyValue kv;
+    kv.key(key);
+    kv.value(value);
+    status.values().push_back(kv);
+  }
+  array.status().push_back(status);
+  diagnostics_writer_->publisher->publish(array);
+}
+
+}  // namespace msl::runtime

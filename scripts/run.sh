@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Sets up (packages, release build) and runs the default deployment, ending with a readable result.
+# Extra arguments go to msl-launch (e.g. --duration 20s, --set var=value).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+dir=$(scripts/setup.sh release | tail -n 1)
+deployment=${MSL_DEPLOYMENT:-config/deployments/sim.yaml}
+exec "$dir/bin/msl-launch" "$deployment" "$@"

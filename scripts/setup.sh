@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages that are missing (apt-get update only when something is), then configures and
+# builds one tree. Idempotent: a second run installs nothing and rebuilds nothing that did not change.
+#   scripts/setup.sh release   -> build/release (optimised; what deployments run)
+#   scripts/setup.sh test      -> build/test    (AddressSanitizer + UndefinedBehaviorSanitizer; what tests run)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+flavour=${1:-release}
+
+packages=(
+  cmake ninja-build g++ ccache pkg-config git
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  libeigen3-dev libopencv-dev libceres-dev libyaml-cpp-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  procps iproute2
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+case "$flavour" in
+  release) dir=build/release; flags=(-DCMAKE_BUILD_TYPE=Release -DMSL_SANITIZE=OFF) ;;
+  test) dir=build/test; flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMSL_SANITIZE=ON) ;;
+  *) echo "setup: unknown flavour '$flavour' (release | test)" >&2; exit 2 ;;
+esac
+if [ ! -f "$dir/build.ninja" ]; then
+  cmake -S . -B "$dir" -G Ninja "${flags[@]}" >/dev/null
+fi
+cmake --build "$dir" -j"$(nproc)"
+echo "$dir"

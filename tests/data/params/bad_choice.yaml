@@ -1,0 +1,2 @@
+node:
+  transport: carrier_pigeon

@@ -1,0 +1,3 @@
+rate_hz: 30
+node:
+  domain_id: 999

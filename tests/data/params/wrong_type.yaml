@@ -1,0 +1,2 @@
+duration_s: 5
+rate_hz: fast

@@ -1,0 +1,12 @@
+# Real processes over real DDS. Each test has its own domain id so ctest -j can run them side by side.
+set(bin $<TARGET_FILE_DIR:msl_probe_pub>)
+set(here ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_test(NAME integration.image_throughput_default COMMAND ${here}/image_throughput.sh ${bin} default 61)
+add_test(NAME integration.image_throughput_udp COMMAND ${here}/image_throughput.sh ${bin} udp 62)
+add_test(NAME integration.param_errors COMMAND ${here}/param_errors.sh ${bin} ${CMAKE_SOURCE_DIR}/tests/data/params)
+add_test(NAME integration.sigint COMMAND ${here}/sigint.sh ${bin} 63)
+# The /dev/shm comparison needs no other DDS process starting or stopping meanwhile.
+set_tests_properties(integration.sigint PROPERTIES RUN_SERIAL TRUE)
+# Best-effort frames: keep the CPU free of other tests while counting.
+set_tests_properties(integration.image_throughput_default integration.image_throughput_udp PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE)

@@ -1,0 +1,19 @@
+# Helpers shared by the integration scripts. BIN is the build tree's bin folder (first argument of each script).
+set -euo pipefail
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# Waits until FILE contains PATTERN (grep -E) or TIMEOUT seconds pass.
+wait_for_line() {
+  local file=$1 pattern=$2 timeout=${3:-10}
+  local end=$((SECONDS + timeout))
+  until grep -qE "$pattern" "$file" 2>/dev/null; do
+    ((SECONDS < end)) || return 1
+    sleep 0.05
+  done
+}
+
+# Kills what is left of the given PIDs (on failure paths).
+cleanup_pids() {
+  for pid in "$@"; do kill -9 "$pid" 2>/dev/null || true; done
+}
