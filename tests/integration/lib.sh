@@ -1,5 +1,8 @@
 # Helpers shared by the integration scripts. BIN is the build tree's bin folder (first argument of each script).
 set -euo pipefail
+# Same sanitizer settings as scripts/test.sh when ctest runs alone (see there for why).
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:halt_on_error=1:new_delete_type_mismatch=0}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/lsan.supp:print_suppressions=0}
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
 

@@ -71,6 +71,7 @@ class ParameterSet {
   Parameter& declare(const std::string& key, int* field, std::string description);
   Parameter& declare(const std::string& key, std::int64_t* field, std::string description);
   Parameter& declare(const std::string& key, std::uint32_t* field, std::string description);
+  Parameter& declare(const std::string& key, std::uint64_t* field, std::string description);
   Parameter& declare(const std::string& key, double* field, std::string description);
   Parameter& declare(const std::string& key, std::string* field, std::string description);
   Parameter& declare(const std::string& key, std::vector<double>* field, std::string description);

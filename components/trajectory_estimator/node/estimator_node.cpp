@@ -1,0 +1,305 @@
+#include "estimator_node.hpp"
+
+#include <nav_msgs/msg/OdometryPubSubTypes.h>
+#include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
+#include <tf2_msgs/msg/TFMessagePubSubTypes.h>
+
+#include <cmath>
+
+#include "msl/common/ros_time.hpp"
+
+namespace msl::trajectory_estimator {
+namespace {
+
+geometry::Pose3 from_rpy(const std::vector<double>& v) {
+  const Eigen::Quaterniond q = Eigen::AngleAxisd(v[5], Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(v[4], Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(v[3], Eigen::Vector3d::UnitX());
+  return geometry::Pose3(q, Eigen::Vector3d(v[0], v[1], v[2]));
+}
+
+geometry::Pose3 from_msg(const geometry_msgs::msg::Quaternion& q, double x, double y, double z) {
+  return geometry::Pose3(Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized(),
+                         Eigen::Vector3d(x, y, z));
+}
+
+geometry_msgs::msg::Point point(double x, double y, double z) {
+  geometry_msgs::msg::Point p;
+  p.x(x);
+  p.y(y);
+  p.z(z);
+  return p;
+}
+
+std::uint8_t phase_code(TrackPhase phase) {
+  switch (phase) {
+    case TrackPhase::kTentative:
+      return msl_msgs::msg::BallTrack_Constants::PHASE_TENTATIVE;
+    case TrackPhase::kMl:
+      return msl_msgs::msg::BallTrack_Constants::PHASE_ML;
+    case TrackPhase::kEkf:
+      return msl_msgs::msg::BallTrack_Constants::PHASE_EKF;
+    case TrackPhase::kLost:
+      break;
+  }
+  return msl_msgs::msg::BallTrack_Constants::PHASE_LOST;
+}
+
+msl_msgs::msg::BallTrack to_msg(const TrackOutput& t) {
+  msl_msgs::msg::BallTrack m;
+  m.id(t.id);
+  m.phase(phase_code(t.phase));
+  m.motion(t.motion == TrackMotion::kRolling ? msl_msgs::msg::BallTrack_Constants::MOTION_ROLLING
+                                             : msl_msgs::msg::BallTrack_Constants::MOTION_AERIAL);
+  // The reference of the published state is the image stamp itself.
+  m.reference_time(runtime::to_ros_time(t.estimate.stamp));
+  for (int i = 0; i < 6; ++i) {
+    m.initial_state()[i] = t.estimate.state[i];
+    for (int j = 0; j < 6; ++j) m.initial_covariance()[6 * i + j] = t.estimate.covariance(i, j);
+  }
+  m.position(point(t.estimate.state[0], t.estimate.state[1], t.estimate.state[2]));
+  m.velocity().x(t.estimate.state[3]);
+  m.velocity().y(t.estimate.state[4]);
+  m.velocity().z(t.estimate.state[5]);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m.position_covariance()[3 * i + j] = t.estimate.covariance(i, j);
+  m.measurement_count(static_cast<std::uint32_t>(t.measurements));
+  m.last_nis(t.nis);
+  if (t.impact) {
+    m.has_impact(true);
+    m.impact_point(point(t.impact->point.x(), t.impact->point.y(), t.impact->state[2]));
+    m.impact_time(runtime::to_ros_time(t.impact->stamp));
+    for (int i = 0; i < 4; ++i) m.impact_covariance()[i] = t.impact->covariance(i / 2, i % 2);
+  }
+  if (t.goal_crossing) {
+    m.has_goal_crossing(true);
+    m.goal_crossing_y(t.goal_crossing->y_m);
+    m.goal_crossing_z(t.goal_crossing->z_m);
+    m.goal_crossing_time(runtime::to_ros_time(t.goal_crossing->stamp));
+    for (int i = 0; i < 4; ++i) m.goal_crossing_covariance()[i] = t.goal_crossing->covariance(i / 2, i % 2);
+  }
+  m.apex_height(t.apex ? t.apex->point.z() : t.estimate.state[2]);
+  m.confidence(t.confidence);
+  return m;
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+}  // namespace
+
+EstimatorNode::EstimatorNode(runtime::Node& node, const EstimatorParams& core,
+                             const EstimatorNodeParams& settings)
+    : node_(node),
+      core_params_(core),
+      settings_(settings),
+      manager_(core),
+      marker_model_(core.motion_model, core.physics),
+      poses_(geometry::PoseHistoryParams{512, settings.pose_max_gap_s, settings.pose_max_extrapolation_s}),
+      camera_in_kicker_(from_rpy(settings.camera_in_kicker)) {
+  if (settings_.fallback_intrinsics.size() == 4) {
+    const auto& k = settings_.fallback_intrinsics;
+    const auto& d = settings_.fallback_distortion;
+    camera_ = geometry::PinholeCamera(geometry::CameraIntrinsics{k[0], k[1], k[2], k[3], 640, 480},
+                                      geometry::RadTanDistortion{d[0], d[1], d[2], d[3], d[4]});
+  }
+  tracks_pub_ = node_.create_publisher<msl_msgs::msg::BallTrackArrayPubSubType>(topics::kBallTracks);
+  markers_pub_ = node_.create_publisher<visualization_msgs::msg::MarkerArrayPubSubType>(topics::kBallMarkers);
+
+  node_.create_subscription<sensor_msgs::msg::CameraInfoPubSubType>(
+      topics::kCameraInfo, [this](const sensor_msgs::msg::CameraInfo& info, const runtime::SampleMeta&) {
+        const auto& k = info.k();
+        if (!(k[0] > 0 && k[4] > 0) || info.width() == 0 || info.height() == 0) {
+          node_.diagnostics().increment("camera_info_rejected");
+          node_.log().warn("camera_info without a usable K or size: ignored");
+          return;
+        }
+        std::vector<double> d(info.d().begin(), info.d().end());
+        d.resize(5, 0.0);
+        const bool first = !camera_;
+        camera_ = geometry::PinholeCamera(
+            geometry::CameraIntrinsics{k[0], k[4], k[2], k[5], static_cast<int>(info.width()),
+                                       static_cast<int>(info.height())},
+            geometry::RadTanDistortion{d[0], d[1], d[2], d[3], d[4]});
+        if (first) node_.log().info("camera model from camera_info: fx " + std::to_string(k[0]));
+      });
+
+  if (settings_.pose_source == "tf") {
+    node_.create_subscription<tf2_msgs::msg::TFMessagePubSubType>(
+        topics::kTf, [this](const tf2_msgs::msg::TFMessage& msg, const runtime::SampleMeta&) {
+          std::optional<TimeNs> dynamic_stamp;
+          for (const auto& t : msg.transforms()) {
+            const auto& tr = t.transform().translation();
+            const geometry::Pose3 pose = from_msg(t.transform().rotation(), tr.x(), tr.y(), tr.z());
+            if (!pose.is_valid()) {
+              node_.diagnostics().increment("tf_rejected_non_finite");
+              continue;
+            }
+            const TimeNs stamp = runtime::from_ros_time(t.header().stamp());
+            tf_links_[t.child_frame_id()] = Link{t.header().frame_id(), pose, stamp};
+            if (t.header().frame_id() == settings_.world_frame) dynamic_stamp = stamp;
+          }
+          if (!dynamic_stamp) return;
+          if (auto camera = camera_in_world_from_tf()) on_camera_pose(*dynamic_stamp, *camera);
+        });
+  } else {
+    node_.create_subscription<nav_msgs::msg::OdometryPubSubType>(
+        topics::kOdom, [this](const nav_msgs::msg::Odometry& odom, const runtime::SampleMeta&) {
+          const auto& p = odom.pose().pose();
+          const geometry::Pose3 base =
+              from_msg(p.orientation(), p.position().x(), p.position().y(), p.position().z());
+          if (!base.is_valid()) {
+            node_.diagnostics().increment("odom_rejected_non_finite");
+            return;
+          }
+          on_camera_pose(runtime::from_ros_time(odom.header().stamp()), base * camera_in_kicker_);
+        });
+  }
+
+  node_.create_subscription<msl_msgs::msg::BallCandidateArrayPubSubType>(
+      topics::kBallCandidates, [this](const msl_msgs::msg::BallCandidateArray& msg,
+                                      const runtime::SampleMeta&) { on_candidates(msg); });
+  // Frames whose pose never comes are processed (and counted as dropped by the core) after max_pose_wait_s.
+  node_.create_timer(0.02, [this] { flush(true); });
+  node_.diagnostics().set_status(runtime::Level::kOk, "waiting for candidates");
+}
+
+std::optional<geometry::Pose3> EstimatorNode::camera_in_world_from_tf() const {
+  geometry::Pose3 T;  // T_frame_camera, walking up to the world
+  std::string frame = settings_.camera_frame;
+  for (int hops = 0; hops < 8; ++hops) {
+    if (frame == settings_.world_frame) return T;
+    auto it = tf_links_.find(frame);
+    if (it == tf_links_.end()) return std::nullopt;
+    T = it->second.pose * T;
+    frame = it->second.parent;
+  }
+  return std::nullopt;
+}
+
+void EstimatorNode::on_camera_pose(TimeNs stamp, const geometry::Pose3& T_world_camera) {
+  if (poses_.insert(stamp, T_world_camera) != geometry::PoseInsertStatus::kAccepted)
+    node_.diagnostics().increment("poses_rejected");
+  flush(false);
+}
+
+void EstimatorNode::on_candidates(const msl_msgs::msg::BallCandidateArray& msg) {
+  PendingFrame frame;
+  frame.stamp = runtime::from_ros_time(msg.header().stamp());
+  frame.received = std::chrono::steady_clock::now();
+  frame.candidates.reserve(msg.candidates().size());
+  for (const auto& c : msg.candidates()) {
+    // Non-finite values go to the core, which counts and drops them.
+    frame.candidates.push_back(
+        BallCandidate{c.u(), c.v(), c.radius(), c.centre_sigma(), c.radius_sigma(), c.score()});
+  }
+  node_.diagnostics().increment("frames_received");
+  if (!finite(static_cast<double>(frame.stamp))) return;
+  pending_.push_back(std::move(frame));
+  // Bounded: a stalled pose source must not grow the queue without limit.
+  while (pending_.size() > 64) {
+    process(pending_.front());
+    pending_.pop_front();
+  }
+  flush(false);
+}
+
+void EstimatorNode::flush(bool force_old) {
+  const auto now = std::chrono::steady_clock::now();
+  const auto wait = std::chrono::duration<double>(settings_.max_pose_wait_s);
+  while (!pending_.empty()) {
+    const PendingFrame& f = pending_.front();
+    const auto newest = poses_.newest_stamp();
+    const bool pose_ready = newest && *newest >= f.stamp;
+    if (!pose_ready && !(force_old && now - f.received >= wait)) break;
+    process(f);
+    pending_.pop_front();
+  }
+}
+
+void EstimatorNode::process(const PendingFrame& frame) {
+  if (!camera_) {
+    node_.diagnostics().increment("frames_dropped_no_camera_info");
+    return;
+  }
+  const FrameOutput out = manager_.process_frame(frame.stamp, poses_, *camera_, frame.candidates);
+  publish(out);
+  update_diagnostics();
+}
+
+void EstimatorNode::publish(const FrameOutput& out) {
+  if (!out.processed) return;
+  msl_msgs::msg::BallTrackArray tracks;
+  tracks.header().stamp(runtime::to_ros_time(out.stamp));
+  tracks.header().frame_id(settings_.world_frame);
+  visualization_msgs::msg::MarkerArray markers;
+  visualization_msgs::msg::Marker clear;
+  clear.header(tracks.header());
+  clear.action(visualization_msgs::msg::Marker_Constants::DELETEALL);
+  markers.markers().push_back(clear);
+
+  for (const TrackOutput& t : out.tracks) {
+    tracks.tracks().push_back(to_msg(t));
+    if (t.phase != TrackPhase::kMl && t.phase != TrackPhase::kEkf) continue;
+    const double horizon_s = t.impact ? to_seconds(t.impact->stamp - out.stamp)
+                                      : core_params_.tracker.max_prediction_horizon_s / 3;
+    visualization_msgs::msg::Marker line;
+    line.header(tracks.header());
+    line.ns("ball_trajectory");
+    line.id(static_cast<std::int32_t>(t.id));
+    line.type(visualization_msgs::msg::Marker_Constants::LINE_STRIP);
+    line.pose().orientation().w(1.0);
+    line.scale().x(0.03);
+    line.color().r(1.0f);
+    line.color().g(0.5f);
+    line.color().a(1.0f);
+    for (int i = 0; i < settings_.marker_points; ++i) {
+      const double dt = horizon_s * i / (settings_.marker_points - 1);
+      const Vector6d x = marker_model_.propagate(t.estimate.state, dt);
+      line.points().push_back(point(x[0], x[1], x[2]));
+    }
+    markers.markers().push_back(line);
+    if (t.impact) {
+      visualization_msgs::msg::Marker sphere;
+      sphere.header(tracks.header());
+      sphere.ns("ball_impact");
+      sphere.id(static_cast<std::int32_t>(t.id));
+      sphere.type(visualization_msgs::msg::Marker_Constants::SPHERE);
+      sphere.pose().position(
+          point(t.impact->point.x(), t.impact->point.y(), core_params_.physics.ball_radius_m));
+      sphere.pose().orientation().w(1.0);
+      // Diameter: the ball, grown to the 2-sigma impact ellipse.
+      sphere.scale().x(std::max(0.22, 4 * std::sqrt(std::max(0.0, t.impact->covariance(0, 0)))));
+      sphere.scale().y(std::max(0.22, 4 * std::sqrt(std::max(0.0, t.impact->covariance(1, 1)))));
+      sphere.scale().z(0.22);
+      sphere.color().r(1.0f);
+      sphere.color().a(0.6f);
+      markers.markers().push_back(sphere);
+    }
+  }
+  tracks_pub_->publish(tracks);
+  markers_pub_->publish(markers);
+}
+
+void EstimatorNode::update_diagnostics() {
+  auto& d = node_.diagnostics();
+  const ManagerCounters& c = manager_.counters();
+  d.set("frames_processed", std::to_string(c.frames_processed));
+  d.set("frames_dropped_no_pose", std::to_string(c.frames_dropped_no_pose));
+  d.set("frames_dropped_out_of_order", std::to_string(c.frames_dropped_out_of_order));
+  d.set("candidates_in", std::to_string(c.candidates_in));
+  d.set("candidates_rejected_non_finite", std::to_string(c.candidates_non_finite));
+  d.set("candidates_rejected_bad_radius", std::to_string(c.candidates_bad_radius));
+  d.set("candidates_over_limit", std::to_string(c.candidates_over_limit));
+  d.set("tracks_created", std::to_string(c.tracks_created));
+  d.set("tracks_confirmed", std::to_string(c.tracks_confirmed));
+  d.set("tracks_rejected_outside_field", std::to_string(c.tracks_rejected_outside_field));
+  d.set("tracks_rejected_static", std::to_string(c.tracks_rejected_static));
+  d.set("tracks_rejected_moves_with_camera", std::to_string(c.tracks_rejected_moves_with_camera));
+  d.set("tracks_rejected_not_ballistic", std::to_string(c.tracks_rejected_not_ballistic));
+  d.set("tracks_live", std::to_string(manager_.track_count()));
+  d.set("ekf_updates", std::to_string(c.ekf_updates));
+  d.set("ml_fits", std::to_string(c.ml_fits));
+  d.set_status(runtime::Level::kOk, "tracking");
+}
+
+}  // namespace msl::trajectory_estimator

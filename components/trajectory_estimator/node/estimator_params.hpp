@@ -1,0 +1,38 @@
+// YAML keys of the trajectory estimator (config/trajectory_estimator.yaml), bound to the core's
+// EstimatorParams and the node's own settings. The only place that maps configuration to the core struct.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "msl/common/params.hpp"
+#include "msl/trajectory_estimator/params.hpp"
+
+namespace msl::trajectory_estimator {
+
+/// Node-only settings: where poses and the camera model come from, what to publish.
+struct EstimatorNodeParams {
+  std::string pose_source = "tf";  ///< tf (world->base_link->kicker->camera) | odom (+ fixed extrinsics)
+  std::string world_frame = "world";
+  std::string camera_frame = "camera";
+  double max_pose_wait_s = 0.06;           ///< a frame waits this long for the pose at its stamp [s]
+  double pose_max_gap_s = 0.1;             ///< pose history: max gap between bracketing samples [s]
+  double pose_max_extrapolation_s = 0.02;  ///< pose history: max extrapolation past the newest pose [s]
+  /// Camera -> kicker extrinsic for pose_source odom: x, y, z [m], roll, pitch, yaw [rad] (z-y-x), optical
+  /// frame.
+  std::vector<double> camera_in_kicker{0.0, 0.0, 0.6, -1.5707963267948966, 0.0, -1.5707963267948966};
+  /// Intrinsics fx, fy, cx, cy [px] used until /camera/camera_info arrives (empty: wait for camera_info).
+  std::vector<double> fallback_intrinsics{};
+  std::vector<double> fallback_distortion{0.0, 0.0, 0.0, 0.0, 0.0};
+  int marker_points = 30;  ///< points on each predicted-trajectory LINE_STRIP
+  std::string motion_model = "ballistic";
+  std::string distance_model = "exact_sphere";
+  std::string ekf_variant = "initial_state";
+};
+
+/// Declares every key; enum-valued keys are strings bound to `node`, applied by finish_estimator_params.
+void declare_estimator_params(params::ParameterSet& set, EstimatorParams* core, EstimatorNodeParams* node);
+/// Copies the string-valued choices into the core struct (after loading).
+void finish_estimator_params(const EstimatorNodeParams& node, EstimatorParams* core);
+
+}  // namespace msl::trajectory_estimator
