@@ -10,3 +10,11 @@ add_test(NAME integration.sigint COMMAND ${here}/sigint.sh ${bin} 63)
 set_tests_properties(integration.sigint PROPERTIES RUN_SERIAL TRUE)
 # Best-effort frames: keep the CPU free of other tests while counting.
 set_tests_properties(integration.image_throughput_default integration.image_throughput_udp PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE)
+
+if(TARGET msl_trajectory_estimator AND TARGET msl_te_scene_sim)
+  add_executable(msl_estimator_feed estimator_feed.cpp)
+  target_link_libraries(msl_estimator_feed PRIVATE msl_te_scene_sim msl_runtime)
+  add_test(NAME integration.trajectory_estimator_node
+           COMMAND ${here}/estimator_node.sh ${bin} 64 ${CMAKE_SOURCE_DIR}/config/trajectory_estimator.yaml)
+  set_tests_properties(integration.trajectory_estimator_node PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE)
+endif()
