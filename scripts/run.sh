@@ -4,5 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dir=$(scripts/setup.sh release | tail -n 1)
-deployment=${MSL_DEPLOYMENT:-config/deployments/sim.yaml}
+# Until every component of sim.yaml is built, the default is the two-process demo (real frames over DDS).
+deployment=${MSL_DEPLOYMENT:-config/deployments/demo.yaml}
+if [ $# -eq 0 ]; then set -- --duration 8s; fi
 exec "$dir/bin/msl-launch" "$deployment" "$@"

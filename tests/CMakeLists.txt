@@ -10,6 +10,7 @@ foreach(component common geometry trajectory_estimator ball_detector scene nav_f
   endif()
 endforeach()
 
-if(MSL_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
+if(MSL_WITH_DDS)
+  add_subdirectory(interop)
   add_subdirectory(integration)
 endif()

@@ -18,3 +18,9 @@ if(TARGET msl_trajectory_estimator AND TARGET msl_te_scene_sim)
            COMMAND ${here}/estimator_node.sh ${bin} 64 ${CMAKE_SOURCE_DIR}/config/trajectory_estimator.yaml)
   set_tests_properties(integration.trajectory_estimator_node PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE)
 endif()
+
+# A foreign DDS vendor reads our topics by ROS 2 names and types.
+if(TARGET msl_cyclone_peer)
+  add_test(NAME interop.cyclone_reads_images COMMAND ${here}/cyclone_images.sh ${bin} 65)
+  set_tests_properties(interop.cyclone_reads_images PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE)
+endif()

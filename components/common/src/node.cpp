@@ -72,6 +72,7 @@ struct Node::DiagnosticsWriter {
 
 void declare_node_options(params::ParameterSet& params, NodeOptions* o) {
   if (const char* env = std::getenv("ROS_DOMAIN_ID"); env && *env) o->domain_id = std::atoi(env);
+  params.declare("node.name", &o->name, "node name: participant name and /diagnostics status name");
   params.declare("node.namespace", &o->ns, "ROS namespace of every topic, e.g. /robot1");
   params.declare("node.domain_id", &o->domain_id, "DDS domain id (default: ROS_DOMAIN_ID, else 0)")
       .range(0, 232);

@@ -1,0 +1,21 @@
+# msl-launch: starts and supervises a deployment (config/deployments/*.yaml).
+
+# DDS-free core: deployment model, parser and validator, supervisor state machine, command lines, output, tables.
+add_library(msl_launch_core STATIC
+  src/deployment.cpp src/variables.cpp src/supervisor.cpp src/command.cpp src/output.cpp src/status_table.cpp)
+target_include_directories(msl_launch_core PUBLIC include)
+target_link_libraries(msl_launch_core PUBLIC yaml-cpp)
+
+# POSIX process handling (fork/exec, process groups, signalfd, poll loop); still no DDS.
+add_library(msl_launch_posix STATIC src/spawn.cpp src/runner.cpp)
+target_link_libraries(msl_launch_posix PUBLIC msl_launch_core Threads::Threads)
+
+if(MSL_WITH_DDS)
+  add_executable(msl-launch node/main.cpp node/health_monitor.cpp)
+  target_link_libraries(msl-launch PRIVATE msl_launch_posix msl_runtime)
+  target_compile_definitions(msl-launch PRIVATE
+    MSL_DEPLOYMENTS_DIR="${PROJECT_SOURCE_DIR}/config/deployments"
+    MSL_BUILD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  install(TARGETS msl-launch RUNTIME DESTINATION bin)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/deployments/ DESTINATION share/msl/deployments)
+endif()

@@ -1,0 +1,7 @@
+name: bad
+processes:
+  - name: sub
+    executable: msl_probe_sub
+    params: {timeout_s: 600}
+    # a typo:
+    respwan: on-failure

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# SIGINT to msl-launch with children that ignore signals: `deaf` (trap '' INT) gets SIGTERM after its 1 s
+# stop_timeout_s, `stubborn` (trap '' INT TERM) SIGKILL after 0.5 + 0.5 s, `polite` (which deaf depends on) gets
+# SIGINT only after deaf is gone. Exit code 1 naming both; no process or process group left.
+# usage: shutdown.sh MSL_LAUNCH DOMAIN
+source "$(dirname "$0")/common.sh"
+launch=$1 domain=$2
+cat >"$work/shutdown.yaml" <<YAML
+name: shutdown
+log_dir: ${work}/logs
+processes:
+  - name: polite
+    executable: ${here}/child.sh
+    args: [polite, "${work}/events"]
+    node_options: false
+  - name: deaf
+    executable: ${here}/child.sh
+    args: [deaf, "${work}/events", ignore-int]
+    node_options: false
+    depends_on: [polite]
+    stop_timeout_s: 1
+    kill_timeout_s: 2
+  - name: stubborn
+    executable: ${here}/child.sh
+    args: [stubborn, "${work}/events", ignore-all]
+    node_options: false
+    stop_timeout_s: 0.5
+    kill_timeout_s: 0.5
+YAML
+"$launch" "$work/shutdown.yaml" --set domain_id="$domain" >"$work/out" 2>"$work/err" &
+launcher_pid=$!
+until [ "$(grep -c '^start' "$work/events" 2>/dev/null)" = 3 ]; do sleep 0.02; done
+sleep 0.3  # let the traps be installed
+pids=$(started_pids)
+t0=$(now_ms)
+kill -INT "$launcher_pid"
+rc=0
+wait "$launcher_pid" || rc=$?
+launcher_pid=
+elapsed=$(($(now_ms) - t0))
+cat "$work/err"
+echo "launcher exit code $rc after $elapsed ms"
+[ "$rc" -eq 1 ] || fail "exit code $rc, expected 1 (unclean stops)"
+grep -q "FAILED deaf: ignored SIGINT for 1.0 s; ended by SIGTERM" "$work/err" || fail "deaf not named"
+grep -q "FAILED stubborn: ignored SIGINT for 0.5 s and SIGTERM for 0.5 s; ended by SIGKILL" "$work/err" ||
+  fail "stubborn not named"
+grep -q "FAILED polite" "$work/err" && fail "polite stopped cleanly but was reported"
+# Reverse order: polite's SIGINT only after deaf's SIGTERM ended it.
+seq=$(grep -oE "(deaf|polite|stubborn): (sending SIGINT|still running .* sending SIG[A-Z]+)" "$work/err" |
+  sed -E 's/still running .* sending /-> /; s/sending //' | tr '\n' ',')
+echo "signals: $seq"
+case $seq in
+  *"deaf: SIGINT"*"deaf: -> SIGTERM"*"polite: SIGINT"*) ;;
+  *) fail "polite signalled before deaf was gone: $seq" ;;
+esac
+grep -q '^stop polite' "$work/events" || fail "polite did not get its SIGINT"
+((elapsed >= 1000 && elapsed < 4000)) || fail "shutdown took $elapsed ms (expected ~1-1.5 s)"
+assert_all_gone $pids
+echo "PASS: shutdown SIGINT -> SIGTERM -> SIGKILL in $elapsed ms"
