@@ -13,6 +13,7 @@ packages=(
   libeigen3-dev libopencv-dev libceres-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   procps iproute2
+  cyclonedds-dev cyclonedds-tools
 )
 missing=()
 for p in "${packages[@]}"; do
