@@ -3,7 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -38,6 +40,24 @@ T scalar_as(const YAML::Node& n, const char* type) {
   }
 }
 
+// Exact integer parse (no detour through double, which would round large values such as ns time stamps);
+// "1.5", "1e3" and out-of-range values are errors.
+template <class T>
+T parse_integer(const YAML::Node& n, const char* type) {
+  const std::string text = scalar_as<std::string>(n, type);
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE)
+    throw std::invalid_argument(std::string("expected ") + type + ", got '" + text + "'");
+  if ((std::is_unsigned_v<T> && v < 0) ||
+      (!std::is_unsigned_v<T> && v < static_cast<long long>(std::numeric_limits<T>::lowest())) ||
+      static_cast<unsigned long long>(std::max(v, 0LL)) >
+          static_cast<unsigned long long>(std::numeric_limits<T>::max()))
+    throw std::invalid_argument("value " + text + " does not fit " + type);
+  return static_cast<T>(v);
+}
+
 template <class T>
 class TypedParameter : public Parameter {
  public:
@@ -58,6 +78,7 @@ class TypedParameter : public Parameter {
     } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
       return "[" + join(*field_) + "]";
     } else {
+      if constexpr (std::is_integral_v<T>) return std::to_string(*field_);
       return number_text(static_cast<double>(*field_));
     }
   }
@@ -80,15 +101,8 @@ class TypedParameter : public Parameter {
       value = scalar_as<T>(n, type_);
       check_number(value);
     } else {
-      // Integers: read as double first so "1.5" is an error rather than a silent truncation.
-      const auto d = scalar_as<double>(n, type_);
-      if (std::floor(d) != d)
-        throw std::invalid_argument(std::string("expected ") + type_ + ", got '" + n.Scalar() + "'");
-      check_number(d);
-      if (d < static_cast<double>(std::numeric_limits<T>::lowest()) ||
-          d > static_cast<double>(std::numeric_limits<T>::max()))
-        throw std::invalid_argument("value " + n.Scalar() + " does not fit " + type_);
-      value = static_cast<T>(d);
+      value = parse_integer<T>(n, type_);
+      check_number(static_cast<double>(value));
     }
     *field_ = std::move(value);
   }

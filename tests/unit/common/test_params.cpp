@@ -72,6 +72,17 @@ TEST_F(ParamsTest, ErrorsNameSourceLineAndKey) {
   EXPECT_EQ(error_of("- 1\n- 2\n"), "cfg.yaml:1: example: expected a map of parameters");
 }
 
+TEST_F(ParamsTest, LargeIntegersAreExact) {
+  std::int64_t time_zero_ns = 0;
+  set.declare("time_zero_ns", &time_zero_ns, "time zero [ns]");
+  set.apply_override("time_zero_ns=1765700000123456789");
+  EXPECT_EQ(time_zero_ns, 1765700000123456789LL);
+  EXPECT_NE(set.dump().find("time_zero_ns: 1765700000123456789"), std::string::npos) << set.dump();
+  EXPECT_EQ(error_of("queue:\n  depth: -1\n"),
+            "cfg.yaml:2: example: key 'queue.depth': value -1 does not fit uint32");
+  EXPECT_EQ(error_of("count: 1e3\n"), "cfg.yaml:1: example: key 'count': expected int, got '1e3'");
+}
+
 TEST_F(ParamsTest, RequiredParameterMustBeSet) {
   std::string calibration;
   set.declare("calibration_file", &calibration, "camera calibration").required();

@@ -47,6 +47,7 @@ constexpr TopicSpec kBallCandidates{"/ball/candidates", qos::reliable(10)};
 constexpr TopicSpec kBallTracks{"/ball/tracks", qos::reliable(10)};
 constexpr TopicSpec kBallMarkers{"/ball/markers", qos::reliable(1)};
 constexpr TopicSpec kBallTruth{"/sim/ball_truth", qos::reliable(50)};
+constexpr TopicSpec kRobotTruth{"/sim/robot_truth", qos::reliable(50)};  // nav_msgs/Odometry, simulation only
 constexpr TopicSpec kDiagnostics{"/diagnostics", qos::reliable(10)};
 }  // namespace topics
 

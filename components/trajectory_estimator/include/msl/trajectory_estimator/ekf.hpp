@@ -1,0 +1,67 @@
+// Extended Kalman filter of a flight segment (paper section 3.5), initialised from the ML fit.
+// kInitialState (paper): state = [p; v] at t_ref; predict X = X, P += Q dt; h(X, k) = h(f(X, t_k - t_ref)).
+// kCurrentState: state = [p; v] at the last update, propagated by the motion model, with white acceleration
+// noise Q = q [dt^3/3 I, dt^2/2 I; dt^2/2 I, dt I]. Update: innovation z - h (the paper's "+" is a slip),
+// S = H P H^T + R, Joseph-form covariance update, chi-square(3) gate on the NIS. The distance component is
+// compared in inverse-distance space (y0 = (z0 - h0) z0 / h0), like the ML residual, because the apparent
+// radius
+// (~ 1/d) is what carries Gaussian noise.
+#pragma once
+
+#include "msl/trajectory_estimator/motion_model.hpp"
+#include "msl/trajectory_estimator/params.hpp"
+#include "msl/trajectory_estimator/types.hpp"
+
+namespace msl::trajectory_estimator {
+
+/// Outcome of one EKF update.
+struct EkfUpdateResult {
+  bool applied = false;  ///< false if gated out (state unchanged except predict)
+  double nis = 0.0;      ///< y^T S^-1 y
+  Eigen::Vector3d innovation = Eigen::Vector3d::Zero();  ///< z - h, azimuth wrapped [m, rad, rad]
+  Eigen::Matrix3d innovation_covariance = Eigen::Matrix3d::Identity();  ///< S
+};
+
+/// Predicted measurement of a filter at a time: h and S (without R) for association.
+struct PredictedMeasurement {
+  Eigen::Vector3d z = Eigen::Vector3d::Zero();           ///< h [m, rad, rad]
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< H P H^T (add R_k for S)
+};
+
+/// EKF of one flight segment; copyable.
+class TrajectoryEkf {
+ public:
+  TrajectoryEkf(const EkfParams& params, const MotionModel& model);
+
+  /// Seeds the filter with a state at t_ref (e.g. the ML fit) and the time of the last measurement it used.
+  void initialize(const StateEstimate& at_ref, TimeNs last_measurement_stamp);
+  bool initialized() const { return initialized_; }
+
+  /// Process noise up to t (no-op for t <= last time).
+  void predict(TimeNs t);
+  /// predict(m.stamp), then the update with gate; returns the NIS.
+  EkfUpdateResult update(const Measurement& m);
+  /// Predicted measurement and H P H^T at time t seen from camera_world (no state change).
+  PredictedMeasurement predict_measurement(TimeNs t, const Eigen::Vector3d& camera_world) const;
+
+  /// State and covariance of the ball at time t (propagated through the motion model; for the current-state
+  /// variant process noise is added for t after the last update).
+  StateEstimate estimate_at(TimeNs t) const;
+  /// Internal state: at t_ref (initial-state variant) or at the last update (current-state variant).
+  const StateEstimate& state() const { return state_; }
+  TimeNs last_stamp() const { return last_stamp_; }
+  const EkfParams& params() const { return params_; }
+  const MotionModel& model() const { return model_; }
+
+ private:
+  Matrix6d process_noise(double dt) const;
+
+  EkfParams params_;
+  MotionModel model_;
+  double gate_ = 0.0;
+  bool initialized_ = false;
+  StateEstimate state_;
+  TimeNs last_stamp_ = 0;
+};
+
+}  // namespace msl::trajectory_estimator

@@ -1,0 +1,55 @@
+// Measurement model: ball candidate (u, v, r) -> z = [dist, angv, angh] with covariance R_k (paper eq. 5, 6,
+// 9), and the predicted measurement h(p) of a ball centre p (paper eq. 12, with the arcsin argument divided
+// by the distance, not its square: the printed slip).
+#pragma once
+
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "msl/geometry/camera_model.hpp"
+#include "msl/geometry/pose.hpp"
+#include "msl/trajectory_estimator/params.hpp"
+#include "msl/trajectory_estimator/types.hpp"
+
+namespace msl::trajectory_estimator {
+
+/// Why a candidate gave no measurement.
+enum class MeasurementStatus { kOk, kNonFinite, kBadRadius, kOutsideImage, kUndistortFailed, kBadPose };
+
+/// Result of make_measurement: the measurement (status kOk) and whether a sigma had to be defaulted.
+struct MeasurementResult {
+  std::optional<Measurement> measurement;
+  MeasurementStatus status = MeasurementStatus::kOk;
+  bool sigma_defaulted = false;
+};
+
+/// Measurement of a candidate seen at stamp by a camera with pose T_world_camera.
+/// Bearing of the centre: undistorted ray rotated to world, elevation asin(d_z), azimuth atan2(d_y, d_x).
+/// Distance: alpha = mean angle between the centre ray and the rays through the 4 points (u +- r, v), (u, v
+/// +- r); dist = R / sin(alpha) (exact for a sphere's silhouette cone; the paper's eq. 6 uses the small-angle
+/// form R / delta-azimuth, available as DistanceModel::kPaperSmallAngle). R_k = G diag(sc^2, sc^2, sr^2) G^T
+/// with G = dz/d(u, v, r) by central differences, plus the camera pose noise of params; sigma_dist therefore
+/// grows as d^2 sigma_r / (f R).
+MeasurementResult make_measurement(const BallCandidate& candidate, TimeNs stamp,
+                                   const geometry::PinholeCamera& camera,
+                                   const geometry::Pose3& T_world_camera, const MeasurementParams& params,
+                                   double ball_radius_m);
+
+/// h(p): predicted measurement [m, rad, rad] of a ball centre p_world seen from camera_world (paper eq. 12).
+Eigen::Vector3d measurement_function(const Eigen::Vector3d& p_world, const Eigen::Vector3d& camera_world);
+
+/// dh/dp (3x3) at p_world.
+Eigen::Matrix3d measurement_jacobian(const Eigen::Vector3d& p_world, const Eigen::Vector3d& camera_world);
+
+/// z - h with the azimuth difference wrapped to (-pi, pi].
+Eigen::Vector3d measurement_residual(const Eigen::Vector3d& z, const Eigen::Vector3d& h);
+
+/// Ball centre in world of a measurement z seen from camera_world; optional Jacobian d(point)/dz.
+Eigen::Vector3d back_project(const Eigen::Vector3d& z, const Eigen::Vector3d& camera_world,
+                             Eigen::Matrix3d* jacobian = nullptr);
+
+/// Angle wrapped to (-pi, pi].
+double wrap_angle(double a);
+
+}  // namespace msl::trajectory_estimator

@@ -1,0 +1,116 @@
+// All parameters of the trajectory estimator core, with in-code defaults. config/trajectory_estimator.yaml
+// carries the same keys (nested the same way) with the same values; the node's loader fills this struct.
+#pragma once
+
+#include <cstddef>
+
+namespace msl::trajectory_estimator {
+
+/// How the distance is computed from the apparent radius.
+enum class DistanceModel {
+  kExactSphere,      ///< dist = R / sin(alpha), alpha = angular radius from the 4 edge rays (default)
+  kPaperSmallAngle,  ///< paper eq. 6: dist = R / (angh(edge right) - angh(centre)), world azimuth difference
+};
+
+/// Motion model of a flight segment.
+enum class MotionModelType {
+  kBallistic,  ///< paper eq. 7, gravity only (default)
+  kDrag,       ///< gravity + quadratic air drag, RK4
+  kRolling,    ///< on the floor, constant deceleration opposite to the velocity, no gravity
+};
+
+/// EKF state choice.
+enum class EkfVariant {
+  kInitialState,  ///< paper section 3.5: state = position/velocity at the segment reference time (default)
+  kCurrentState,  ///< state = position/velocity now, propagated by the motion model, acceleration process
+                  ///< noise
+};
+
+/// Measurement model (paper eq. 5, 6, 9, 12) parameters. YAML section `measurement`.
+struct MeasurementParams {
+  double pixel_sigma_px = 0.5;   ///< centre sigma used when a candidate gives none (or an invalid one) [px]
+  double radius_sigma_px = 0.5;  ///< radius sigma used when a candidate gives none [px]
+  double pose_position_sigma_m = 0.0;   ///< camera position noise added to R (per axis) [m]
+  double pose_heading_sigma_rad = 0.0;  ///< camera heading noise added to R (azimuth) [rad]
+  double min_radius_px = 1.0;           ///< candidates with a smaller apparent radius are rejected [px]
+  double max_radius_px = 200.0;         ///< candidates with a larger apparent radius are rejected [px]
+  DistanceModel distance_model =
+      DistanceModel::kExactSphere;  ///< YAML `distance_model`: exact_sphere | paper_small_angle
+};
+
+/// Ball and environment physics. YAML section `physics`.
+struct PhysicsParams {
+  double gravity_mps2 = 9.81;                ///< gravity magnitude [m/s^2]
+  double ball_radius_m = 0.11;               ///< FIFA size 5 ball radius [m]
+  double ball_mass_kg = 0.43;                ///< ball mass [kg]
+  double drag_coefficient = 0.25;            ///< Cd, dimensionless (only for the drag model)
+  double air_density_kgpm3 = 1.2;            ///< air density [kg/m^3]
+  double restitution = 0.65;                 ///< vertical coefficient of restitution at a floor bounce
+  double bounce_tangential_retention = 0.8;  ///< fraction of horizontal velocity kept at a bounce
+  double rolling_deceleration_mps2 = 0.6;    ///< rolling-model deceleration [m/s^2]
+  double rolling_max_vz_mps = 1.0;  ///< after a bounce below this vertical speed the ball rolls [m/s]
+  double rk4_max_step_s = 0.02;     ///< RK4 step for the drag model [s]
+};
+
+/// Maximum Likelihood batch fit (paper section 3.4). YAML section `ml`.
+struct MlParams {
+  int min_measurements = 7;             ///< fewest measurements for a usable fit (paper: 8; 7 is the smallest
+                                        ///< safe count, see test MlCrlb.SmallestSafeMeasurementCount)
+  int max_measurements = 40;            ///< most measurements used in one fit (oldest of the segment kept)
+  int max_iterations = 20;              ///< Ceres Levenberg-Marquardt iterations
+  double cost_probability = 0.999;      ///< chi-square(3N-6) quantile the cost must stay under
+  double max_position_sigma_m = 0.5;    ///< sqrt(trace) of the position covariance at t_ref must be below [m]
+  double max_velocity_sigma_mps = 3.0;  ///< sqrt(trace) of the velocity covariance must be below [m/s]
+  int ekf_handoff_measurements = 10;    ///< the EKF takes over once the fit is usable and has this many
+};
+
+/// Extended Kalman filter (paper section 3.5). YAML section `ekf`.
+struct EkfParams {
+  EkfVariant variant = EkfVariant::kInitialState;  ///< YAML `variant`: initial_state | current_state
+  double q_position_m2ps = 2e-8;       ///< initial-state variant: P += Q dt, position diagonal [m^2/s]
+  double q_velocity_m2ps3 = 2e-7;      ///< initial-state variant: P += Q dt, velocity diagonal [m^2/s^3]
+  double q_acceleration_m2ps3 = 1e-3;  ///< current-state variant: white acceleration noise PSD [m^2/s^3]
+  double gate_probability = 0.999;     ///< chi-square(3) innovation gate probability
+};
+
+/// Multi-target manager. YAML section `tracker`.
+struct TrackerParams {
+  std::size_t max_candidates_per_frame = 32;    ///< extra candidates (lowest score first) are dropped [count]
+  std::size_t max_tracks = 24;                  ///< no new tracks beyond this [count]
+  double association_gate_probability = 0.999;  ///< chi-square(3) gate on predicted z for ml/ekf tracks
+  double tentative_max_speed_mps = 15.0;        ///< max ball speed assumed for the first association [m/s]
+  double tentative_gate_sigma_rad = 0.02;       ///< angular gate slack of tentative tracks [rad]
+  double tentative_max_log_range_ratio = 0.5;   ///< max |log(d_candidate / d_predicted)| for tentative tracks
+  double tentative_timeout_s = 0.15;            ///< a tentative track with no update this long is removed [s]
+  double max_age_s = 0.3;                       ///< an ml/ekf track with no update this long becomes lost [s]
+  double lost_keep_s = 0.5;                     ///< a lost track is pruned after this [s]
+  int max_ml_failures = 6;            ///< failed ML verdicts (after min) before rejecting "not ballistic"
+  double min_speed_mps = 1.5;         ///< slower fitted tracks are rejected as static [m/s]
+  double field_length_m = 22.0;       ///< field length along world x [m]
+  double field_width_m = 14.0;        ///< field width along world y [m]
+  double field_margin_m = 1.0;        ///< trajectories beyond field + margin are rejected [m]
+  double max_height_m = 8.0;          ///< trajectories above this are rejected [m]
+  double camera_locked_max_px = 3.0;  ///< image-space spread below this while the camera moves ...
+  double camera_locked_min_motion_m = 0.15;  ///< ... at least this far (or turns camera_locked_min_turn_rad)
+  double camera_locked_min_turn_rad = 0.1;   ///< ... means "moves with the robot" [rad]
+  double segment_nis_probability = 0.99;     ///< NIS above this chi-square(3) quantile counts as large
+  int segment_nis_count = 3;                 ///< this many large NIS in a row start a new segment [count]
+  double bounce_position_sigma_m = 0.05;     ///< position noise added at a predicted bounce [m]
+  double bounce_velocity_sigma_mps = 0.7;    ///< velocity noise added at a predicted bounce [m/s]
+  double goal_x_m = -11.0;                   ///< goal line plane for the crossing prediction (our goal) [m]
+  double goal_half_width_m = 1.0;            ///< goal mouth half width (for in_goal) [m]
+  double goal_height_m = 1.0;                ///< goal mouth height (for in_goal) [m]
+  double max_prediction_horizon_s = 3.0;     ///< predictions further ahead are not reported [s]
+};
+
+/// Everything the trajectory estimator core needs.
+struct EstimatorParams {
+  MeasurementParams measurement;
+  PhysicsParams physics;
+  MotionModelType motion_model = MotionModelType::kBallistic;  ///< YAML `motion_model`: ballistic | drag
+  MlParams ml;
+  EkfParams ekf;
+  TrackerParams tracker;
+};
+
+}  // namespace msl::trajectory_estimator

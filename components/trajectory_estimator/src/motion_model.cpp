@@ -1,0 +1,89 @@
+#include "msl/trajectory_estimator/motion_model.hpp"
+
+#include <cmath>
+
+#include <ceres/jet.h>
+
+#include "motion_impl.hpp"
+
+namespace msl::trajectory_estimator {
+
+MotionModel::MotionModel(MotionModelType type, const PhysicsParams& physics)
+    : type_(type), physics_(physics) {}
+
+double MotionModel::drag_constant() const { return detail::MotionConstants::from(type_, physics_).k_drag; }
+
+Vector6d MotionModel::propagate(const Vector6d& x, double dt_s) const {
+  Vector6d out;
+  detail::propagate(x.data(), dt_s, detail::MotionConstants::from(type_, physics_), out.data());
+  return out;
+}
+
+Vector6d MotionModel::propagate(const Vector6d& x, double dt_s, Matrix6d* jacobian) const {
+  const auto c = detail::MotionConstants::from(type_, physics_);
+  Vector6d out;
+  if (type_ == MotionModelType::kBallistic) {
+    detail::propagate_ballistic(x.data(), dt_s, c.g, out.data());
+    if (jacobian != nullptr) {
+      jacobian->setIdentity();
+      jacobian->topRightCorner<3, 3>() = dt_s * Eigen::Matrix3d::Identity();
+    }
+    return out;
+  }
+  using Jet = ceres::Jet<double, 6>;
+  Jet xj[6], oj[6];
+  for (int i = 0; i < 6; ++i) xj[i] = Jet(x[i], i);
+  detail::propagate(xj, dt_s, c, oj);
+  for (int i = 0; i < 6; ++i) {
+    out[i] = oj[i].a;
+    if (jacobian != nullptr) jacobian->row(i) = oj[i].v.transpose();
+  }
+  return out;
+}
+
+std::optional<double> MotionModel::time_to_floor(const Vector6d& x, double horizon_s) const {
+  const double r = physics_.ball_radius_m;
+  if (type_ == MotionModelType::kRolling || !x.allFinite()) return std::nullopt;
+  if (type_ == MotionModelType::kBallistic) {
+    const double g = physics_.gravity_mps2;
+    const double disc = x[5] * x[5] + 2.0 * g * (x[2] - r);
+    if (disc < 0.0) return std::nullopt;
+    const double t = (x[5] + std::sqrt(disc)) / g;
+    if (t < 0.0 || t > horizon_s) return std::nullopt;
+    return t;
+  }
+  // Drag: march with fixed steps, then bisect the crossing.
+  const double step = 0.02;
+  double t0 = 0.0;
+  Vector6d s0 = x;
+  if (s0[2] < r && s0[5] <= 0.0) return 0.0;
+  while (t0 < horizon_s) {
+    const double t1 = std::min(horizon_s, t0 + step);
+    const Vector6d s1 = propagate(s0, t1 - t0);
+    if (s1[2] <= r && s1[5] < 0.0 && s0[2] > r) {
+      double lo = t0, hi = t1;
+      for (int i = 0; i < 40; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        if (propagate(s0, mid - t0)[2] > r)
+          lo = mid;
+        else
+          hi = mid;
+      }
+      return 0.5 * (lo + hi);
+    }
+    t0 = t1;
+    s0 = s1;
+  }
+  return std::nullopt;
+}
+
+Vector6d MotionModel::bounce(const Vector6d& x) const {
+  Vector6d out = x;
+  out[2] = physics_.ball_radius_m;
+  out[3] *= physics_.bounce_tangential_retention;
+  out[4] *= physics_.bounce_tangential_retention;
+  out[5] = -physics_.restitution * x[5];
+  return out;
+}
+
+}  // namespace msl::trajectory_estimator
