@@ -1,0 +1,44 @@
+// DDS adapter of the ball detector: /camera/image_raw -> /ball/candidates (+ optional /ball/debug_image).
+#pragma once
+
+#include <msl_msgs/msg/BallCandidateArrayPubSubTypes.h>
+#include <sensor_msgs/msg/ImagePubSubTypes.h>
+
+#include <memory>
+#include <string>
+
+#include "msl/ball_detector/ball_detector.hpp"
+#include "msl/common/node.hpp"
+
+namespace msl::ball_detector {
+
+/// Node parameters: the core's plus topics and the debug overlay.
+struct NodeConfig {
+  DetectorParams detector;
+  std::string camera_id = "cam0";
+  bool publish_debug_image = false;
+  std::string image_topic = topics::kImageRaw.name;
+  std::string candidates_topic = topics::kBallCandidates.name;
+  std::string debug_topic = "/ball/debug_image";
+};
+
+/// Declares every key of config/ball_detector.yaml bound to `config` (the one loader of this component).
+void declare_parameters(params::ParameterSet& params, NodeConfig* config);
+
+class BallDetectorNode {
+ public:
+  BallDetectorNode(runtime::Node& node, const NodeConfig& config);
+  /// One image: detect, publish; bad images are dropped and counted.
+  void on_image(const sensor_msgs::msg::Image& image);
+
+ private:
+  runtime::Node& node_;
+  NodeConfig config_;
+  BallDetector detector_;
+  std::shared_ptr<runtime::Publisher<msl_msgs::msg::BallCandidateArrayPubSubType>> candidates_pub_;
+  std::shared_ptr<runtime::Publisher<sensor_msgs::msg::ImagePubSubType>> debug_pub_;
+  std::uint64_t frames_ = 0;
+  msl_msgs::msg::BallCandidateArray out_;
+};
+
+}  // namespace msl::ball_detector

@@ -1,0 +1,3 @@
+add_executable(bench_ball_detector bench_ball_detector.cpp)
+target_link_libraries(bench_ball_detector PRIVATE msl_ball_detector_core msl_scene benchmark::benchmark)
+target_compile_definitions(bench_ball_detector PRIVATE MSL_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/config/scenarios")

@@ -1,0 +1,291 @@
+// Ball detector on images rendered by msl_scene with exact ground truth (the least-squares circle of the
+// projected sphere outline, see msl::scene::project_sphere). Seeds are stated in each test; no timing
+// asserts.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "msl/ball_detector/ball_detector.hpp"
+#include "msl/scene/renderer.hpp"
+
+namespace bd = msl::ball_detector;
+namespace sc = msl::scene;
+
+namespace {
+
+// A still robot and a ball that is placed (without gravity) at a new spot just before every frame, so every
+// frame shows one ball at a known position. Radii are drawn uniformly from [r_min, r_max] px, pixels
+// uniformly in the image (the whole ball inside), points below the floor redrawn.
+sc::Scenario placed_balls(std::uint64_t seed, int frames, double r_min, double r_max,
+                          double max_off_axis_px = 1e9) {
+  sc::Scenario s;
+  s.name = "placed_balls";
+  s.seed = seed;
+  s.duration_s = frames / 30.0;
+  s.physics.gravity_mps2 = 0.0;
+  s.robot.initial_pose = {-9.0, 0.5, 0.2};
+  s.camera.distortion = {-0.05, 0.01, 0.0, 0.0, 0.0};
+  s.camera.exposure_s = 0.001;
+  s.camera.noise_sigma = 2.0;
+  s.camera.pitch_rad = 0.3;
+  const sc::SceneSimulator probe(s);
+  const msl::geometry::Pose3 pose = probe.camera_pose(0);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  const double f = s.camera.intrinsics.fx_px;
+  for (int k = 0; k < frames; ++k) {
+    for (int attempt = 0; attempt < 1000; ++attempt) {
+      const double r = r_min + (r_max - r_min) * uni(rng);
+      const double depth = f * s.ball.radius_m / r;
+      const double m = r + 4.0;
+      const Eigen::Vector2d px(m + (640 - 2 * m) * uni(rng), m + (480 - 2 * m) * uni(rng));
+      const auto ray = probe.camera().pixel_to_ray(px);
+      if (!ray || (px - Eigen::Vector2d(320, 240)).norm() > max_off_axis_px) continue;
+      const Eigen::Vector3d p = pose.transform(*ray / ray->z() * depth);
+      // Above the floor and inside the stadium (in front of the audience walls).
+      if (p.z() < s.ball.radius_m + 0.02 || std::abs(p.x()) > 13.5 || std::abs(p.y()) > 9.5) continue;
+      sc::Kick kick;
+      kick.time_s = std::max(0.0, k / 30.0 - 0.01);
+      kick.position_m = p;
+      kick.velocity_mps.setZero();
+      s.kicks.push_back(kick);
+      break;
+    }
+  }
+  return s;
+}
+
+struct Match {
+  bool found = false;
+  bd::Candidate c;
+};
+
+// The candidate nearest to the truth circle centre, if within max(3 px, half the radius).
+Match match(const bd::DetectionResult& r, const sc::SphereProjection& truth) {
+  Match m;
+  double best = std::max(3.0, 0.5 * truth.outline_radius_px);
+  for (const auto& c : r.candidates) {
+    const double d = std::hypot(c.u - truth.outline_centre_px.x(), c.v - truth.outline_centre_px.y());
+    if (d < best) {
+      best = d;
+      m.found = true;
+      m.c = c;
+    }
+  }
+  return m;
+}
+
+struct Stats {
+  int n = 0, found = 0;
+  double se_centre = 0, se_radius = 0, nees_centre = 0, nees_radius = 0;
+  double rms_centre() const { return std::sqrt(se_centre / std::max(1, found)); }
+  double rms_radius() const { return std::sqrt(se_radius / std::max(1, found)); }
+  double recall() const { return static_cast<double>(found) / std::max(1, n); }
+  void add(const Match& m, const sc::SphereProjection& t) {
+    ++n;
+    if (!m.found) return;
+    ++found;
+    const double du = m.c.u - t.outline_centre_px.x(), dv = m.c.v - t.outline_centre_px.y();
+    const double dr = m.c.radius - t.outline_radius_px;
+    se_centre += du * du + dv * dv;  // squared 2-D error
+    se_radius += dr * dr;
+    nees_centre += (du * du + dv * dv) / (2 * m.c.centre_sigma * m.c.centre_sigma);
+    nees_radius += dr * dr / (m.c.radius_sigma * m.c.radius_sigma);
+  }
+};
+
+// Paints the circular segment of the truth disc beyond distance h from the centre along direction phi with a
+// flat colour, h chosen so the segment is `fraction` of the disc area.
+void occlude(cv::Mat& img, const sc::SphereProjection& t, double fraction, double phi,
+             const cv::Vec3b& colour) {
+  // Segment area fraction for half-angle a: (2a - sin 2a) / (2 pi); solve by bisection.
+  double lo = 0, hi = M_PI;
+  for (int i = 0; i < 60; ++i) {
+    const double a = 0.5 * (lo + hi);
+    ((2 * a - std::sin(2 * a)) / (2 * M_PI) < fraction ? lo : hi) = a;
+  }
+  const double r = t.outline_radius_px, h = r * std::cos(0.5 * (lo + hi));
+  const Eigen::Vector2d n(std::cos(phi), std::sin(phi));
+  for (int v = 0; v < img.rows; ++v) {
+    for (int u = 0; u < img.cols; ++u) {
+      // The occluder is a half-plane (a post or robot edge), 4x4 supersampled for an anti-aliased edge.
+      int inside = 0;
+      for (int s = 0; s < 16; ++s) {
+        const Eigen::Vector2d p(u + (s % 4 + 0.5) / 4 - 0.5, v + (s / 4 + 0.5) / 4 - 0.5);
+        if ((p - t.outline_centre_px).dot(n) > h) ++inside;
+      }
+      if (!inside) continue;
+      cv::Vec3b& px = img.at<cv::Vec3b>(v, u);
+      for (int c = 0; c < 3; ++c)
+        px[c] = static_cast<std::uint8_t>((px[c] * (16 - inside) + colour[c] * inside) / 16);
+    }
+  }
+}
+
+}  // namespace
+
+// GIVEN 300 still balls of radius 5-40 px (seed 101), 1 ms exposure, noise sigma 2
+// THEN centre and radius errors are at most 0.5 px RMS and every ball is found.
+TEST(BallDetector, CentreAndRadiusAccuracyOnRenderedBalls) {
+  const sc::SceneSimulator sim(placed_balls(101, 300, 5.0, 40.0));
+  const sc::Renderer renderer(sim);
+  bd::BallDetector detector;
+  Stats st;
+  for (int k = 0; k < sim.frame_count(); ++k) {
+    const auto f = renderer.render_frame(k);
+    ASSERT_TRUE(f.spheres[0].inside_image);
+    st.add(match(detector.detect(f.bgr), f.spheres[0].projection), f.spheres[0].projection);
+  }
+  std::printf("accuracy r 5-40 px: n %d recall %.4f centre RMS %.3f px radius RMS %.3f px\n", st.n,
+              st.recall(), st.rms_centre(), st.rms_radius());
+  EXPECT_EQ(st.found, st.n);
+  EXPECT_LE(st.rms_centre(), 0.5);
+  EXPECT_LE(st.rms_radius(), 0.5);
+}
+
+// GIVEN the same balls, THEN the reported sigmas are consistent with the errors (mean normalised squared
+// error per axis within [0.2, 5]: neither wildly optimistic nor useless to the estimator).
+TEST(BallDetector, PixelSigmasMatchErrors) {
+  const sc::SceneSimulator sim(placed_balls(102, 150, 5.0, 40.0));
+  const sc::Renderer renderer(sim);
+  bd::BallDetector detector;
+  Stats st;
+  for (int k = 0; k < sim.frame_count(); ++k) {
+    const auto f = renderer.render_frame(k);
+    st.add(match(detector.detect(f.bgr), f.spheres[0].projection), f.spheres[0].projection);
+  }
+  const double nc = st.nees_centre / st.found, nr = st.nees_radius / st.found;
+  std::printf("sigma consistency: centre NEES/axis %.2f radius NEES %.2f\n", nc, nr);
+  EXPECT_GT(nc, 0.2);
+  EXPECT_LT(nc, 5.0);
+  EXPECT_GT(nr, 0.2);
+  EXPECT_LT(nr, 5.0);
+}
+
+// GIVEN 400 small balls of radius 3-6 px (seed 103) THEN recall is at least 99%.
+TEST(BallDetector, RecallForSmallBalls) {
+  const sc::SceneSimulator sim(placed_balls(103, 400, 3.0, 6.0));
+  const sc::Renderer renderer(sim);
+  bd::BallDetector detector;
+  Stats st;
+  for (int k = 0; k < sim.frame_count(); ++k) {
+    const auto f = renderer.render_frame(k);
+    st.add(match(detector.detect(f.bgr), f.spheres[0].projection), f.spheres[0].projection);
+  }
+  std::printf("small balls r 3-6 px: n %d recall %.4f centre RMS %.3f px radius RMS %.3f px\n", st.n,
+              st.recall(), st.rms_centre(), st.rms_radius());
+  EXPECT_GE(st.recall(), 0.99);
+}
+
+// GIVEN balls of radius 8-40 px (seed 104) within 160 px of the principal point, 30% of the disc covered by a
+// white post or a dark robot edge from 8 directions THEN the radius error stays within 1 px (each) and the
+// centre within 1 px RMS. (Farther off-axis the outline is an ellipse, elongated radially by 1/cos of the
+// off-axis angle, up to 9% in the corners; a circle through 70% of such an outline differs from the
+// full-outline circle by up to ~1.5 px. A calibrated cone fit would remove that; see the report.)
+TEST(BallDetector, ThirtyPercentOcclusion) {
+  const sc::SceneSimulator sim(placed_balls(104, 80, 8.0, 40.0, 160.0));
+  const sc::Renderer renderer(sim);
+  bd::BallDetector detector;
+  Stats st;
+  double worst = 0;
+  for (int k = 0; k < sim.frame_count(); ++k) {
+    auto f = renderer.render_frame(k);
+    const cv::Vec3b colour = k % 2 ? cv::Vec3b(230, 230, 230) : cv::Vec3b(45, 45, 45);
+    occlude(f.bgr, f.spheres[0].projection, 0.30, (k % 8) * M_PI / 4 + 0.1, colour);
+    const Match m = match(detector.detect(f.bgr), f.spheres[0].projection);
+    st.add(m, f.spheres[0].projection);
+    if (m.found) worst = std::max(worst, std::abs(m.c.radius - f.spheres[0].projection.outline_radius_px));
+  }
+  std::printf("30%% occlusion: n %d recall %.3f centre RMS %.3f px radius RMS %.3f px worst %.3f px\n", st.n,
+              st.recall(), st.rms_centre(), st.rms_radius(), worst);
+  EXPECT_EQ(st.found, st.n);
+  EXPECT_LE(worst, 1.0);
+  EXPECT_LE(st.rms_centre(), 1.0);
+}
+
+// GIVEN the shipped lob scenarios (4 ms exposure, moving ball and robot: motion blur) THEN every visible ball
+// of radius >= 3 px is found and the centre stays sub-pixel.
+TEST(BallDetector, LobScenariosWithMotionBlur) {
+  for (const char* name : {"keeper_lob", "moving_lob"}) {
+    const sc::SceneSimulator sim(sc::load_scenario(std::string(MSL_SCENARIO_DIR) + "/" + name + ".yaml"));
+    const sc::Renderer renderer(sim);
+    bd::BallDetector detector;
+    Stats st;
+    for (int k = 0; k < sim.frame_count(); ++k) {
+      const auto f = renderer.render_frame(k);
+      const auto& b = f.spheres[0];
+      // Radii above 60 px are balls within 1 m, blurred by tens of pixels: not judged here.
+      if (!b.in_front || !b.inside_image || b.visible_fraction < 0.95 || b.projection.outline_radius_px < 3 ||
+          b.projection.outline_radius_px > 60) {
+        continue;
+      }
+      st.add(match(detector.detect(f.bgr), b.projection), b.projection);
+    }
+    std::printf("%s: n %d recall %.3f centre RMS %.3f px radius RMS %.3f px\n", name, st.n, st.recall(),
+                st.rms_centre(), st.rms_radius());
+    EXPECT_GE(st.n, 20);
+    EXPECT_GE(st.recall(), 0.99);
+    EXPECT_LE(st.rms_centre(), 0.5);
+    EXPECT_LE(st.rms_radius(), 1.5);
+  }
+}
+
+// GIVEN distractors.yaml (second ball off the field, orange spheres in the audience) THEN every visible
+// ball-like distractor of radius >= 3 px is reported as a candidate along with the ball.
+TEST(BallDetector, BallLikeDistractorsAreCandidates) {
+  const sc::SceneSimulator sim(sc::load_scenario(std::string(MSL_SCENARIO_DIR) + "/distractors.yaml"));
+  const sc::Renderer renderer(sim);
+  bd::BallDetector detector;
+  int distractors = 0, reported = 0, max_candidates = 0;
+  for (int k = 0; k < sim.frame_count(); k += 3) {
+    const auto f = renderer.render_frame(k);
+    const auto r = detector.detect(f.bgr);
+    max_candidates = std::max<int>(max_candidates, static_cast<int>(r.candidates.size()));
+    for (std::size_t i = 1; i < f.spheres.size(); ++i) {
+      const auto& d = f.spheres[i];
+      if (!d.in_front || !d.inside_image || d.visible_fraction < 0.95 || d.projection.outline_radius_px < 3)
+        continue;
+      ++distractors;
+      if (match(r, d.projection).found) ++reported;
+    }
+  }
+  std::printf("distractors: %d visible, %d reported, up to %d candidates per image\n", distractors, reported,
+              max_candidates);
+  EXPECT_GE(distractors, 20);
+  EXPECT_EQ(reported, distractors);
+  EXPECT_GE(max_candidates, 3);
+}
+
+// Bad input is dropped with a status, never a crash.
+TEST(BallDetector, BadInputIsRejected) {
+  bd::BallDetector detector;
+  EXPECT_EQ(detector.detect(cv::Mat()).diagnostics.status, bd::ImageStatus::kEmpty);
+  EXPECT_EQ(detector.detect(cv::Mat(480, 640, CV_8UC1, cv::Scalar(0))).diagnostics.status,
+            bd::ImageStatus::kWrongType);
+  EXPECT_EQ(detector.detect(cv::Mat(1, 1, CV_8UC3)).diagnostics.status, bd::ImageStatus::kEmpty);
+  std::vector<std::uint8_t> data(640 * 480 * 3, 0);
+  EXPECT_EQ(bd::image_from_buffer(640, 480, 1920, "bgr8", data.data(), data.size() - 1).status,
+            bd::ImageStatus::kTruncated);
+  EXPECT_EQ(bd::image_from_buffer(640, 480, 100, "bgr8", data.data(), data.size()).status,
+            bd::ImageStatus::kTruncated);
+  EXPECT_EQ(bd::image_from_buffer(640, 480, 1920, "yuv422", data.data(), data.size()).status,
+            bd::ImageStatus::kWrongEncoding);
+  EXPECT_EQ(bd::image_from_buffer(0, 0, 0, "bgr8", nullptr, 0).status, bd::ImageStatus::kEmpty);
+  EXPECT_EQ(bd::image_from_buffer(4000000000u, 2, 4000000000u, "bgr8", data.data(), data.size()).status,
+            bd::ImageStatus::kTruncated);
+  const auto ok = bd::image_from_buffer(640, 480, 1920, "rgb8", data.data(), data.size());
+  ASSERT_EQ(ok.status, bd::ImageStatus::kOk);
+  EXPECT_TRUE(detector.detect(ok.bgr).candidates.empty());
+  // Pure noise and a saturated image give no crash.
+  cv::Mat noise(480, 640, CV_8UC3);
+  cv::RNG rng(7);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+  EXPECT_EQ(detector.detect(noise).diagnostics.status, bd::ImageStatus::kOk);
+  EXPECT_EQ(detector.detect(cv::Mat(480, 640, CV_8UC3, cv::Scalar(0, 110, 255))).diagnostics.status,
+            bd::ImageStatus::kOk);
+}
