@@ -1,0 +1,214 @@
+// msl_camera_driver: /camera/image_raw (bgr8, stamp = exposure mid-point) and /camera/camera_info (latched)
+// from a V4L2 device, a video file, a dataset folder or the synthetic renderer (core:
+// msl/camera_driver/camera_driver.hpp).
+#include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
+#include <sensor_msgs/msg/ImagePubSubTypes.h>
+
+#include <algorithm>
+#include <cstring>
+#include <thread>
+
+#include "msl/camera_driver/camera_driver.hpp"
+#include "msl/common/node.hpp"
+#include "msl/common/ros_time.hpp"
+#include "msl/common/signals.hpp"
+
+namespace cd = msl::camera_driver;
+
+namespace {
+
+struct DriverParams {
+  std::string source = "synthetic";
+  std::string device = "/dev/video0";
+  int width = 640;
+  int height = 480;
+  double fps = 30.0;
+  double exposure_s = 0.0;
+  std::string video_path;
+  std::string video_timestamps;
+  std::string dataset_path;
+  std::string dataset_pace = "recorded";
+  std::string scenario = "config/scenarios/keeper_lob.yaml";
+  std::int64_t time_zero_ns = 0;
+  double time_zero_delay_s = 0.0;
+  std::string calibration_file;
+  std::string frame_id = "camera_optical";
+  double retry_initial_s = 0.5;
+  double retry_max_s = 8.0;
+  bool exit_at_end = true;
+};
+
+sensor_msgs::msg::CameraInfo camera_info(const cd::CameraCalibration& c, const std::string& frame_id) {
+  sensor_msgs::msg::CameraInfo info;
+  info.header().frame_id(frame_id);
+  info.width(static_cast<std::uint32_t>(c.width));
+  info.height(static_cast<std::uint32_t>(c.height));
+  info.distortion_model("plumb_bob");
+  info.d(c.distortion);
+  info.k({c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1});
+  info.r({1, 0, 0, 0, 1, 0, 0, 0, 1});
+  info.p({c.fx, 0, c.cx, 0, 0, c.fy, c.cy, 0, 0, 0, 1, 0});
+  return info;
+}
+
+void fill_image(const cd::Frame& f, const std::string& frame_id, sensor_msgs::msg::Image* img) {
+  img->header().stamp(msl::runtime::to_ros_time(f.stamp));
+  img->header().frame_id(frame_id);
+  img->height(static_cast<std::uint32_t>(f.bgr.rows));
+  img->width(static_cast<std::uint32_t>(f.bgr.cols));
+  img->encoding("bgr8");
+  img->is_bigendian(0);
+  img->step(static_cast<std::uint32_t>(f.bgr.cols * 3));
+  img->data().resize(static_cast<std::size_t>(f.bgr.rows) * f.bgr.cols * 3);
+  for (int r = 0; r < f.bgr.rows; ++r) {
+    std::memcpy(img->data().data() + static_cast<std::size_t>(r) * f.bgr.cols * 3, f.bgr.ptr(r),
+                static_cast<std::size_t>(f.bgr.cols) * 3);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  msl::runtime::SignalWatcher signals;
+  DriverParams p;
+  msl::params::ParameterSet params("camera_driver");
+  params.declare("source", &p.source, "image source").choices({"v4l2", "video", "dataset", "synthetic"});
+  params.declare("v4l2.device", &p.device, "V4L2 device path or index");
+  params.declare("v4l2.width", &p.width, "requested width [px]").range(16, 8192);
+  params.declare("v4l2.height", &p.height, "requested height [px]").range(16, 8192);
+  params.declare("v4l2.fps", &p.fps, "requested frame rate [Hz] (also the video fallback rate)")
+      .range(1, 1000);
+  params.declare("v4l2.exposure_s", &p.exposure_s, "manual exposure [s]; 0 = automatic").range(0, 1);
+  params.declare("video.path", &p.video_path, "video file");
+  params.declare("video.timestamps", &p.video_timestamps, "optional timestamps file (ns per line)");
+  params.declare("dataset.path", &p.dataset_path, "DATASET.md folder (root or cam0)");
+  params.declare("dataset.pace", &p.dataset_pace, "recorded = original pace, fast = as fast as possible")
+      .choices({"recorded", "fast"});
+  params.declare("synthetic.scenario", &p.scenario, "scenario YAML for the synthetic renderer");
+  params
+      .declare("time_zero_delay_s", &p.time_zero_delay_s,
+               "added to time_zero_ns (e.g. launch time + a start-up margin) [s]")
+      .range(0, 3600);
+  params
+      .declare("time_zero_ns", &p.time_zero_ns, "scenario time zero on the wall clock [ns]; 0 = now at start")
+      .range(0, 9.2e18);
+  params.declare("calibration_file", &p.calibration_file,
+                 "OpenCV calibration YAML; empty = the source's own (dataset sensor.yaml, scenario)");
+  params.declare("frame_id", &p.frame_id, "header.frame_id of images and camera_info");
+  params.declare("retry.initial_s", &p.retry_initial_s, "first reconnect delay for devices [s]")
+      .range(0.01, 60);
+  params.declare("retry.max_s", &p.retry_max_s, "longest reconnect delay [s]").range(0.01, 600);
+  params.declare("exit_at_end", &p.exit_at_end, "stop when a finite source ends (false: stay up, idle)");
+  msl::runtime::NodeOptions options;
+  if (auto code = msl::runtime::load_parameters(argc, argv, params, &options)) return *code;
+
+  const msl::TimeNs time_zero = (p.time_zero_ns > 0 ? p.time_zero_ns : msl::runtime::Node::now()) +
+                                msl::from_seconds(p.time_zero_delay_s);
+  std::unique_ptr<cd::FrameSource> source;
+  std::optional<cd::CameraCalibration> calibration;
+  try {
+    if (p.source == "v4l2") source = cd::make_v4l2_source(p.device, p.width, p.height, p.fps, p.exposure_s);
+    if (p.source == "video")
+      source = cd::make_video_source(p.video_path, p.video_timestamps, p.fps, time_zero);
+    if (p.source == "dataset") source = cd::make_dataset_source(p.dataset_path);
+    if (p.source == "synthetic") source = cd::make_synthetic_source(p.scenario, time_zero);
+    calibration =
+        p.calibration_file.empty() ? source->calibration() : cd::load_opencv_calibration(p.calibration_file);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "camera_driver: startup error: %s\n", e.what());
+    return 1;
+  }
+
+  msl::runtime::Node node(options);
+  signals.on_signal([&node](int) { node.request_shutdown(); });
+  auto image_pub = node.create_publisher<sensor_msgs::msg::ImagePubSubType>(msl::topics::kImageRaw);
+  auto info_pub = node.create_publisher<sensor_msgs::msg::CameraInfoPubSubType>(msl::topics::kCameraInfo);
+  sensor_msgs::msg::CameraInfo info;
+  if (calibration) {
+    info = camera_info(*calibration, p.frame_id);
+    info_pub->publish(info);
+  } else {
+    node.log().warn("no calibration: /camera/camera_info not published (set calibration_file)");
+  }
+  auto& diag = node.diagnostics();
+  for (const char* k : {"frames_published", "frames_dropped", "read_errors", "reconnects"})
+    diag.increment(k, 0);
+  diag.set("source", source->describe());
+  std::uint64_t published_at_last_tick = 0;
+  node.create_timer(1.0, [&]() {
+    const std::uint64_t n = diag.counter("frames_published");
+    diag.set("fps", std::to_string(n - published_at_last_tick));
+    published_at_last_tick = n;
+  });
+  node.log().info("running: " + source->describe() + " -> " + node.topic_name(msl::topics::kImageRaw.name));
+  diag.set_status(msl::runtime::Level::kOk, "streaming");
+
+  const bool paced = p.source == "synthetic" || p.source == "video" ||
+                     (p.source == "dataset" && p.dataset_pace == "recorded");
+  // Dataset and video stamps are on their own clock: play them at their pace relative to the first one.
+  std::optional<msl::TimeNs> offset;
+  if (p.source == "synthetic") offset = 0;
+  sensor_msgs::msg::Image image;
+  cd::Frame frame;
+  double backoff = p.retry_initial_s;
+  while (node.ok()) {
+    if (paced) {
+      const auto due = source->next_stamp();
+      if (due) {
+        if (!offset) offset = msl::runtime::Node::now() - *due;
+        const msl::TimeNs wait = *due + *offset - msl::runtime::Node::now();
+        if (wait > 0) {
+          node.spin_once(std::chrono::nanoseconds(std::min<msl::TimeNs>(wait, 50'000'000)));
+          continue;
+        }
+        // Synthetic: more than a frame period late -> drop this frame (the renderer did not keep up).
+        if (p.source == "synthetic" && -wait > msl::from_seconds(1.0 / 30.0)) {
+          source->skip();
+          diag.increment("frames_dropped");
+          continue;
+        }
+      }
+    }
+    const cd::ReadResult r = source->read(msl::runtime::Node::now(), &frame);
+    if (r.status == cd::ReadStatus::kFrame) {
+      backoff = p.retry_initial_s;
+      fill_image(frame, p.frame_id, &image);
+      if (!image_pub->publish(image)) diag.increment("frames_dropped");
+      diag.increment("frames_published");
+      if (calibration && frame.index % 30 == 0) {  // re-stamp camera_info now and then; it is latched anyway
+        info.header().stamp(image.header().stamp());
+        info_pub->publish(info);
+      }
+      node.spin_once(std::chrono::nanoseconds(0));
+    } else if (r.status == cd::ReadStatus::kSkipped) {
+      node.log().error(r.message);
+      diag.increment("read_errors");
+      diag.set_status(msl::runtime::Level::kError, r.message);
+    } else if (r.status == cd::ReadStatus::kDisconnected) {
+      node.log().error(r.message + "; retrying in " + std::to_string(backoff) + " s");
+      diag.set_status(msl::runtime::Level::kError, r.message);
+      const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(backoff);
+      while (node.ok() && std::chrono::steady_clock::now() < until)
+        node.spin_once(std::chrono::milliseconds(50));
+      if (source->reopen()) {
+        node.log().info("camera reopened");
+        diag.increment("reconnects");
+        diag.set_status(msl::runtime::Level::kOk, "streaming");
+      } else {
+        backoff = std::min(2 * backoff, p.retry_max_s);
+      }
+    } else {
+      node.log().info(r.message);
+      diag.set_status(msl::runtime::Level::kOk, r.message);
+      if (p.exit_at_end) break;
+      while (node.ok()) node.spin_once(std::chrono::milliseconds(100));
+    }
+  }
+  for (int i = 0; i < 10; ++i) node.spin_once(std::chrono::milliseconds(20));
+  node.publish_diagnostics();
+  std::printf("camera_driver: published %llu frames, dropped %llu, read errors %llu\n",
+              static_cast<unsigned long long>(diag.counter("frames_published")),
+              static_cast<unsigned long long>(diag.counter("frames_dropped")),
+              static_cast<unsigned long long>(diag.counter("read_errors")));
+  return 0;
+}

@@ -1,0 +1,318 @@
+#include "msl/camera_driver/camera_driver.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "msl/scene/renderer.hpp"
+
+namespace msl::camera_driver {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string trim(std::string s) {
+  while (!s.empty() && (s.back() == '\r' || s.back() == ' ' || s.back() == '\n')) s.pop_back();
+  std::size_t i = 0;
+  while (i < s.size() && s[i] == ' ') ++i;
+  return s.substr(i);
+}
+
+cv::Mat to_bgr(const cv::Mat& img) {
+  if (img.type() == CV_8UC3) return img;
+  cv::Mat out;
+  if (img.channels() == 1) {
+    cv::Mat g8;
+    img.convertTo(g8, CV_8U, img.depth() == CV_16U ? 1.0 / 256 : 1.0);
+    cv::cvtColor(g8, out, cv::COLOR_GRAY2BGR);
+  } else if (img.channels() == 4) {
+    cv::cvtColor(img, out, cv::COLOR_BGRA2BGR);
+  } else {
+    img.convertTo(out, CV_8UC3, img.depth() == CV_16U ? 1.0 / 256 : 1.0);
+  }
+  return out;
+}
+
+class DatasetSource : public FrameSource {
+ public:
+  explicit DatasetSource(const std::string& folder) {
+    dir_ = fs::path(folder);
+    if (fs::exists(dir_ / "cam0" / "data.csv")) dir_ /= "cam0";
+    const fs::path csv = dir_ / "data.csv";
+    std::ifstream in(csv);
+    if (!in) throw SourceError("dataset: cannot open " + csv.string());
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) {
+      ++n;
+      line = trim(line);
+      if (line.empty() || line[0] == '#') continue;
+      const auto comma = line.find(',');
+      if (comma == std::string::npos)
+        throw SourceError(csv.string() + ":" + std::to_string(n) + ": expected stamp,filename");
+      try {
+        entries_.push_back({std::stoll(line.substr(0, comma)), trim(line.substr(comma + 1))});
+      } catch (const std::exception&) {
+        throw SourceError(csv.string() + ":" + std::to_string(n) + ": bad timestamp");
+      }
+    }
+    if (entries_.empty()) throw SourceError("dataset: " + csv.string() + " lists no images");
+    if (fs::exists(dir_ / "sensor.yaml"))
+      calibration_ = load_euroc_camera_yaml((dir_ / "sensor.yaml").string());
+  }
+  ReadResult read(TimeNs, Frame* out) override {
+    if (next_ >= entries_.size()) return {ReadStatus::kEnd, "dataset finished"};
+    const Entry& e = entries_[next_++];
+    const fs::path p = dir_ / "data" / e.file;
+    const cv::Mat img = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
+    if (img.empty()) return {ReadStatus::kSkipped, "unreadable or corrupt image " + p.string()};
+    out->bgr = to_bgr(img);
+    out->stamp = e.stamp;
+    out->index = next_ - 1;
+    return {ReadStatus::kFrame, ""};
+  }
+  std::optional<TimeNs> next_stamp() const override {
+    if (next_ >= entries_.size()) return std::nullopt;
+    return entries_[next_].stamp;
+  }
+  std::optional<CameraCalibration> calibration() const override { return calibration_; }
+  std::string describe() const override {
+    return "dataset " + dir_.string() + " (" + std::to_string(entries_.size()) + " images)";
+  }
+
+ private:
+  struct Entry {
+    TimeNs stamp;
+    std::string file;
+  };
+  fs::path dir_;
+  std::vector<Entry> entries_;
+  std::size_t next_ = 0;
+  std::optional<CameraCalibration> calibration_;
+};
+
+class VideoSource : public FrameSource {
+ public:
+  VideoSource(const std::string& path, const std::string& stamps, double fallback_fps, TimeNs t0)
+      : path_(path), t0_(t0) {
+    if (!fs::exists(path)) throw SourceError("video: no such file " + path);
+    if (!cap_.open(path)) throw SourceError("video: OpenCV cannot open " + path);
+    fps_ = cap_.get(cv::CAP_PROP_FPS);
+    if (!(fps_ > 0 && fps_ < 1000)) fps_ = fallback_fps;
+    if (!stamps.empty()) {
+      std::ifstream in(stamps);
+      if (!in) throw SourceError("video: cannot open timestamps file " + stamps);
+      std::string line;
+      while (std::getline(in, line)) {
+        line = trim(line);
+        if (line.empty() || line[0] == '#') continue;
+        try {
+          stamps_.push_back(std::stoll(line.substr(0, line.find(','))));
+        } catch (const std::exception&) {
+          throw SourceError("video: bad timestamp line '" + line + "' in " + stamps);
+        }
+      }
+    }
+  }
+  ReadResult read(TimeNs, Frame* out) override {
+    cv::Mat img;
+    if (!stamps_.empty() && index_ >= stamps_.size()) return {ReadStatus::kEnd, "timestamps finished"};
+    if (!cap_.read(img) || img.empty()) return {ReadStatus::kEnd, "video finished"};
+    out->bgr = to_bgr(img);
+    out->stamp = stamp(index_);
+    out->index = index_++;
+    return {ReadStatus::kFrame, ""};
+  }
+  std::optional<TimeNs> next_stamp() const override { return stamp(index_); }
+  std::string describe() const override { return "video " + path_; }
+
+ private:
+  TimeNs stamp(std::size_t i) const {
+    return i < stamps_.size() ? stamps_[i] : t0_ + from_seconds(static_cast<double>(i) / fps_);
+  }
+  std::string path_;
+  cv::VideoCapture cap_;
+  double fps_ = 30.0;
+  TimeNs t0_ = 0;
+  std::vector<TimeNs> stamps_;
+  std::size_t index_ = 0;
+};
+
+class V4l2Source : public FrameSource {
+ public:
+  V4l2Source(std::string device, int w, int h, double fps, double exposure)
+      : device_(std::move(device)), w_(w), h_(h), fps_(fps), exposure_(exposure) {
+    if (!open()) throw SourceError("v4l2: cannot open camera " + device_);
+  }
+  ReadResult read(TimeNs now, Frame* out) override {
+    cv::Mat img;
+    if (!cap_.isOpened() || !cap_.read(img) || img.empty()) {
+      cap_.release();
+      return {ReadStatus::kDisconnected, "camera " + device_ + " stopped delivering frames"};
+    }
+    out->bgr = to_bgr(img);
+    out->stamp = now - from_seconds(0.5 * std::max(0.0, exposure_));
+    out->index = index_++;
+    return {ReadStatus::kFrame, ""};
+  }
+  bool reopen() override { return open(); }
+  std::string describe() const override { return "v4l2 " + device_; }
+
+ private:
+  bool open() {
+    const bool is_index = !device_.empty() && device_.find_first_not_of("0123456789") == std::string::npos;
+    if (!is_index && !fs::exists(device_)) return false;
+    const bool ok = is_index ? cap_.open(std::stoi(device_), cv::CAP_V4L2) : cap_.open(device_, cv::CAP_V4L2);
+    if (!ok) return false;
+    cap_.set(cv::CAP_PROP_FRAME_WIDTH, w_);
+    cap_.set(cv::CAP_PROP_FRAME_HEIGHT, h_);
+    cap_.set(cv::CAP_PROP_FPS, fps_);
+    if (exposure_ > 0) {
+      cap_.set(cv::CAP_PROP_AUTO_EXPOSURE, 1);           // V4L2 manual mode
+      cap_.set(cv::CAP_PROP_EXPOSURE, exposure_ * 1e4);  // V4L2 units of 100 us
+    }
+    return true;
+  }
+  std::string device_;
+  int w_, h_;
+  double fps_, exposure_;
+  cv::VideoCapture cap_;
+  std::uint64_t index_ = 0;
+};
+
+class SyntheticSource : public FrameSource {
+ public:
+  SyntheticSource(const std::string& path, TimeNs t0)
+      : sim_(std::make_unique<scene::SceneSimulator>(load(path))), renderer_(*sim_), t0_(t0), path_(path) {}
+  ReadResult read(TimeNs, Frame* out) override {
+    if (k_ >= sim_->frame_count()) return {ReadStatus::kEnd, "scenario finished"};
+    const scene::RenderedFrame f = renderer_.render_frame(k_);
+    out->bgr = f.bgr;
+    out->stamp = t0_ + f.t;
+    out->index = static_cast<std::uint64_t>(k_++);
+    return {ReadStatus::kFrame, ""};
+  }
+  std::optional<TimeNs> next_stamp() const override {
+    if (k_ >= sim_->frame_count()) return std::nullopt;
+    return t0_ + sim_->frame_time(k_);
+  }
+  void skip() override { ++k_; }
+  std::optional<CameraCalibration> calibration() const override {
+    const auto& c = sim_->scenario().camera;
+    CameraCalibration cal;
+    cal.width = c.intrinsics.width_px;
+    cal.height = c.intrinsics.height_px;
+    cal.fx = c.intrinsics.fx_px;
+    cal.fy = c.intrinsics.fy_px;
+    cal.cx = c.intrinsics.cx_px;
+    cal.cy = c.intrinsics.cy_px;
+    cal.distortion = {c.distortion.k1, c.distortion.k2, c.distortion.p1, c.distortion.p2, c.distortion.k3};
+    return cal;
+  }
+  std::string describe() const override { return "synthetic " + path_; }
+
+ private:
+  static scene::Scenario load(const std::string& path) {
+    try {
+      return scene::load_scenario(path);
+    } catch (const scene::ScenarioError& e) {
+      throw SourceError(std::string("synthetic: ") + e.what());
+    }
+  }
+  std::unique_ptr<scene::SceneSimulator> sim_;
+  scene::Renderer renderer_;
+  TimeNs t0_;
+  std::string path_;
+  int k_ = 0;
+};
+
+}  // namespace
+
+CameraCalibration load_opencv_calibration(const std::string& path) {
+  if (!fs::exists(path)) throw SourceError("calibration: no such file " + path);
+  cv::FileStorage fsf;
+  try {
+    fsf.open(path, cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    throw SourceError("calibration: cannot parse " + path + ": " + e.what());
+  }
+  if (!fsf.isOpened()) throw SourceError("calibration: cannot open " + path);
+  cv::Mat k, d;
+  fsf["camera_matrix"] >> k;
+  fsf["distortion_coefficients"] >> d;
+  if (k.rows != 3 || k.cols != 3) throw SourceError("calibration: " + path + ": camera_matrix must be 3x3");
+  CameraCalibration c;
+  fsf["image_width"] >> c.width;
+  fsf["image_height"] >> c.height;
+  k.convertTo(k, CV_64F);
+  c.fx = k.at<double>(0, 0);
+  c.fy = k.at<double>(1, 1);
+  c.cx = k.at<double>(0, 2);
+  c.cy = k.at<double>(1, 2);
+  c.distortion.assign(5, 0.0);
+  if (!d.empty()) {
+    d.convertTo(d, CV_64F);
+    for (int i = 0; i < std::min<int>(5, static_cast<int>(d.total())); ++i) c.distortion[i] = d.at<double>(i);
+  }
+  if (c.width <= 0 || c.height <= 0 || c.fx <= 0 || c.fy <= 0) {
+    throw SourceError("calibration: " + path + ": image size and focal lengths must be positive");
+  }
+  return c;
+}
+
+CameraCalibration load_euroc_camera_yaml(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SourceError("calibration: cannot open " + path);
+  std::stringstream ss;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("%YAML", 0) == 0) continue;
+    ss << line << "\n";
+  }
+  try {
+    const YAML::Node y = YAML::Load(ss.str());
+    CameraCalibration c;
+    const auto res = y["resolution"].as<std::vector<int>>();
+    const auto k = y["intrinsics"].as<std::vector<double>>();
+    if (res.size() != 2 || k.size() != 4)
+      throw SourceError("calibration: " + path + ": bad resolution or intrinsics");
+    c.width = res[0];
+    c.height = res[1];
+    c.fx = k[0];
+    c.fy = k[1];
+    c.cx = k[2];
+    c.cy = k[3];
+    if (y["distortion_coefficients"]) {
+      auto d = y["distortion_coefficients"].as<std::vector<double>>();
+      d.resize(5, 0.0);
+      c.distortion = d;
+    }
+    return c;
+  } catch (const YAML::Exception& e) {
+    throw SourceError("calibration: " + path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+}
+
+std::unique_ptr<FrameSource> make_dataset_source(const std::string& folder) {
+  return std::make_unique<DatasetSource>(folder);
+}
+std::unique_ptr<FrameSource> make_video_source(const std::string& path, const std::string& timestamps_path,
+                                               double fallback_fps, TimeNs time_zero_ns) {
+  return std::make_unique<VideoSource>(path, timestamps_path, fallback_fps, time_zero_ns);
+}
+std::unique_ptr<FrameSource> make_v4l2_source(const std::string& device, int width, int height, double fps,
+                                              double exposure_s) {
+  return std::make_unique<V4l2Source>(device, width, height, fps, exposure_s);
+}
+std::unique_ptr<FrameSource> make_synthetic_source(const std::string& scenario_path, TimeNs time_zero_ns) {
+  return std::make_unique<SyntheticSource>(scenario_path, time_zero_ns);
+}
+
+}  // namespace msl::camera_driver
