@@ -1,0 +1,36 @@
+// msl_nav_fuser: wheel odometry + gyro -> /odom and /tf (world -> base_link -> kicker -> camera).
+#include <cstdio>
+
+#include "msl/common/node.hpp"
+#include "msl/common/signals.hpp"
+#include "msl/scene/scenario.hpp"
+#include "nav_fuser_node.hpp"
+#include "nav_fuser_params.hpp"
+#include "scenario_params.hpp"
+
+int main(int argc, char** argv) {
+  msl::runtime::SignalWatcher signals;
+  msl::nav_fuser::NavFuserNodeParams p;
+  msl::params::ParameterSet params("nav_fuser");
+  msl::nav_fuser::declare_parameters(params, &p);
+  msl::runtime::NodeOptions options;
+  options.name = "nav_fuser";
+  if (auto code = msl::runtime::load_parameters(argc, argv, params, &options)) return *code;
+  msl::nav_fuser::finalize(&p);
+  if (!p.scenario_path.empty()) {
+    try {
+      msl::nav_fuser::apply_scenario(msl::scene::load_scenario(p.scenario_path), &p.core);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "nav_fuser: %s\n", e.what());
+      return 2;
+    }
+  }
+
+  msl::runtime::Node node(options);
+  signals.on_signal([&node](int) { node.request_shutdown(); });
+  msl::nav_fuser::NavFuserNode fuser(node, p);
+  node.log().info("running: fusing " + node.topic_name(msl::topics::kJointStates.name) + " + " +
+                  node.topic_name(msl::topics::kImu.name));
+  node.spin();
+  return 0;
+}

@@ -1,0 +1,2 @@
+add_executable(bench_nav_fuser bench_nav_fuser.cpp)
+target_link_libraries(bench_nav_fuser PRIVATE msl_nav_fuser_core msl_robot_sim_core benchmark::benchmark)

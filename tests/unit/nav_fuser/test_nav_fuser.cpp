@@ -1,0 +1,267 @@
+// Nav fuser core tests. The drives come from robot_sim's DriveSimulator + SensorSimulator with stated seeds:
+// example_drive_profile() is 60 s of straights, arcs, spins in place and reversing (about 45 m), kicker
+// turning. IMU: ADIS16448-like noise (gyro 1.7e-4 rad/s/sqrt(Hz), bias random walk 2e-5 rad/s^2/sqrt(Hz)),
+// constant gyro z bias 0.01 rad/s (0.57 deg/s); encoders 4096 ticks/rev with 2e-4 rad angle noise; joints 100
+// Hz, IMU 200 Hz.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "drive_run.hpp"
+#include "msl/geometry/pose.hpp"
+#include "msl/nav_fuser/nav_fuser.hpp"
+
+namespace msl::nav_fuser {
+namespace {
+
+using test::params_for;
+using test::run_drive;
+using test::RunStats;
+
+robot_sim::SensorParams noisy_sensors(std::uint32_t seed) {
+  robot_sim::SensorParams s;
+  s.seed = seed;
+  s.gyro_bias_radps = Eigen::Vector3d(0.004, -0.003, 0.01);
+  s.gyro_bias_random_walk = 2e-5;
+  s.wheel_angle_noise_rad = 2e-4;
+  s.accel_bias_mps2 = Eigen::Vector3d(0.05, -0.03, 0.02);
+  return s;
+}
+
+void print(const char* name, const RunStats& r) {
+  std::printf(
+      "[%s] distance %.2f m, heading err max %.3f deg final %.3f deg, position err max %.3f m final %.3f m "
+      "(%.2f %% of distance), bias true %.5f est %.5f rad/s (%.1f %%), wheel gated %llu, gyro gated %llu, "
+      "mean NIS wheel %.2f gyro %.2f\n",
+      name, r.distance_m, r.max_heading_error_deg, r.final_heading_error_deg, r.max_position_error_m,
+      r.final_position_error_m, 100.0 * r.final_position_error_m / r.distance_m, r.true_bias_radps,
+      r.estimated_bias_radps,
+      100.0 * std::abs(r.estimated_bias_radps - r.true_bias_radps) / std::abs(r.true_bias_radps),
+      static_cast<unsigned long long>(r.diagnostics.wheel_gated),
+      static_cast<unsigned long long>(r.diagnostics.gyro_gated),
+      r.diagnostics.wheel_nis_sum / std::max<double>(1, r.diagnostics.joints_fused),
+      r.diagnostics.gyro_nis_sum / std::max<double>(1, r.diagnostics.imu_fused));
+}
+
+TEST(WheelOdometry, SpeedAndYawRateFromIncrements) {
+  WheelParams w;
+  w.radius_m = 0.05;
+  w.separation_m = 0.4;
+  // Both wheels 0.2 rad in 10 ms: 1 m/s straight.
+  WheelOdometry o = wheel_odometry(w, 0.2, 0.2, 0.01);
+  EXPECT_NEAR(o.z(0), 1.0, 1e-12);
+  EXPECT_NEAR(o.z(1), 0.0, 1e-12);
+  // Opposite: spin in place at r * 2 * 0.1 / (b * dt) = 2.5 rad/s.
+  o = wheel_odometry(w, -0.1, 0.1, 0.01);
+  EXPECT_NEAR(o.z(0), 0.0, 1e-12);
+  EXPECT_NEAR(o.z(1), 2.5, 1e-12);
+  // Quantisation only: var(v) = r^2 / (4 dt^2) * 2 q^2 / 6.
+  w.angle_noise_rad = 0.0;
+  w.slip_noise_fraction = 0.0;
+  w.yaw_rate_scale_sigma = 0.0;
+  o = wheel_odometry(w, 0.0, 0.0, 0.01);
+  const double q = 2 * M_PI / 4096;
+  EXPECT_NEAR(o.R(0, 0), 0.05 * 0.05 / (4 * 1e-4) * 2 * q * q / 6, 1e-15);
+  EXPECT_NEAR(o.R(0, 1), 0.0, 1e-15);
+}
+
+TEST(NavFuserParams, DefaultCameraMountMatchesGeometry) {
+  const geometry::Pose3 T = pose_from_row_major(CameraParams{}.T_kicker_camera);
+  const Eigen::Quaterniond q = geometry::optical_rotation(0.0, 10.0 * M_PI / 180.0);
+  EXPECT_LT(T.rotation.angularDistance(q), 1e-12);
+  EXPECT_TRUE(T.translation.isApprox(Eigen::Vector3d(0.15, 0.0, 0.6)));
+}
+
+// GIVEN 60 s drives with gyro bias and noise (three seeds)
+// WHEN fused
+// THEN heading error <= 1 deg at every output, position error <= 2 % of the distance travelled, gyro z bias
+// within 20 %.
+TEST(NavFuserDrive, SixtySecondsWithBiasAndNoise) {
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    SCOPED_TRACE(seed);
+    const robot_sim::DriveProfile profile = robot_sim::example_drive_profile();
+    const robot_sim::SensorParams sensors = noisy_sensors(seed);
+    const RunStats r = run_drive(profile, sensors, params_for(profile, sensors), 60.0);
+    print(("seed " + std::to_string(seed)).c_str(), r);
+    EXPECT_GT(r.distance_m, 30.0);
+    EXPECT_GT(r.outputs, 11990u);
+    EXPECT_LE(r.max_heading_error_deg, 1.0);
+    EXPECT_LE(r.final_position_error_m, 0.02 * r.distance_m);
+    EXPECT_LE(r.max_position_error_m, 0.02 * r.distance_m);
+    EXPECT_LE(std::abs(r.estimated_bias_radps - r.true_bias_radps), 0.2 * std::abs(r.true_bias_radps));
+    EXPECT_EQ(r.diagnostics.rejected_out_of_order + r.diagnostics.rejected_stale +
+                  r.diagnostics.rejected_non_finite,
+              0u);
+  }
+}
+
+// GIVEN the same drive with wheels 0.3 % larger than calibrated and a 0.5 % wheel separation error
+// THEN the errors stay inside the same bounds (calibration errors are the real error source of odometry).
+TEST(NavFuserDrive, SmallCalibrationErrors) {
+  robot_sim::DriveProfile profile = robot_sim::example_drive_profile();
+  profile.wheel_radius_m = 0.05 * 1.003;
+  profile.wheel_separation_m = 0.40 * 1.005;
+  const robot_sim::SensorParams sensors = noisy_sensors(4);
+  const RunStats r = run_drive(profile, sensors, params_for(profile, sensors), 60.0);
+  print("calibration error", r);
+  EXPECT_LE(r.max_heading_error_deg, 1.0);
+  EXPECT_LE(r.final_position_error_m, 0.02 * r.distance_m);
+  EXPECT_LE(std::abs(r.estimated_bias_radps - r.true_bias_radps), 0.2 * std::abs(r.true_bias_radps));
+}
+
+// GIVEN wheel slip (a wheel spinning faster than the ground moves) three times during the drive
+// WHEN fused with the gate, and with the gate disabled
+// THEN the gate rejects the slipping samples and the errors stay in bounds; without it the heading is lost.
+TEST(NavFuserDrive, WheelSlipIsRejected) {
+  const robot_sim::DriveProfile profile = robot_sim::example_drive_profile();
+  robot_sim::SensorParams sensors = noisy_sensors(5);
+  sensors.slips = {{10.0, 0.3, true, 20.0}, {27.0, 0.5, false, 8.0}, {45.0, 0.4, true, 5.0}};
+  const std::uint64_t slipping_samples = 30 + 50 + 40;
+  const NavFuserParams params = params_for(profile, sensors);
+  const RunStats gated = run_drive(profile, sensors, params, 60.0);
+  NavFuserParams ungated_params = params;
+  ungated_params.gating.wheel_chi2 = 1e30;
+  const RunStats ungated = run_drive(profile, sensors, ungated_params, 60.0);
+  print("slip, gated", gated);
+  print("slip, ungated", ungated);
+  EXPECT_GE(gated.diagnostics.wheel_gated, slipping_samples - 5);
+  EXPECT_LE(gated.diagnostics.wheel_gated, slipping_samples + 20);
+  EXPECT_EQ(gated.diagnostics.wheel_forced, 0u);
+  EXPECT_LE(gated.max_heading_error_deg, 1.0);
+  EXPECT_LE(gated.final_position_error_m, 0.02 * gated.distance_m);
+  EXPECT_LE(std::abs(gated.estimated_bias_radps - gated.true_bias_radps),
+            0.2 * std::abs(gated.true_bias_radps));
+  EXPECT_GT(ungated.max_heading_error_deg, 3.0 * gated.max_heading_error_deg);
+}
+
+// GIVEN a drive where NaN, duplicate, out-of-order, stale and time-jumped samples are injected
+// THEN every one is dropped and counted, and the estimate is bit-identical to the clean run.
+TEST(NavFuserInput, BadSamplesAreDroppedAndCounted) {
+  const robot_sim::DriveProfile profile = robot_sim::example_drive_profile();
+  const robot_sim::SensorParams sensors = noisy_sensors(6);
+  const NavFuserParams params = params_for(profile, sensors);
+  const RunStats clean = run_drive(profile, sensors, params, 20.0);
+  int chunk = 0;
+  const auto tamper = [&](robot_sim::SensorBatch& b) {
+    ++chunk;
+    if (b.imu.empty() || b.joints.empty()) return;
+    if (chunk % 100 == 10) {  // NaN gyro and NaN wheel
+      robot_sim::ImuReading m = b.imu.back();
+      m.t += 1;
+      m.gyro_radps.z() = std::nan("");
+      b.imu.push_back(m);
+      robot_sim::JointReading j = b.joints.back();
+      j.t += 1;
+      j.left_wheel_rad = std::numeric_limits<double>::infinity();
+      b.joints.push_back(j);
+    }
+    if (chunk % 100 == 20) b.imu.push_back(b.imu.back());  // duplicate stamp
+    if (chunk % 100 == 30) {                               // older than the previous sample of its stream
+      robot_sim::ImuReading m = b.imu.back();
+      m.t -= 3'000'000;
+      b.imu.push_back(m);
+    }
+    if (chunk % 100 == 40) {  // stale: 2 s old
+      robot_sim::JointReading j = b.joints.back();
+      j.t -= 2'000'000'000;
+      b.joints.push_back(j);
+    }
+    if (chunk % 100 == 50) {  // 1 h in the future
+      robot_sim::ImuReading m = b.imu.back();
+      m.t += 3'600'000'000'000;
+      m.gyro_radps.z() = 5.0;
+      b.imu.push_back(m);
+    }
+  };
+  const RunStats dirty = run_drive(profile, sensors, params, 20.0, tamper);
+  const NavDiagnostics& d = dirty.diagnostics;
+  std::printf("dropped: non-finite %llu, out-of-order %llu, stale %llu, time jump %llu\n",
+              static_cast<unsigned long long>(d.rejected_non_finite),
+              static_cast<unsigned long long>(d.rejected_out_of_order),
+              static_cast<unsigned long long>(d.rejected_stale),
+              static_cast<unsigned long long>(d.rejected_time_jump));
+  EXPECT_EQ(d.rejected_non_finite, 2u * 20);
+  EXPECT_EQ(d.rejected_out_of_order, 2u * 20);
+  EXPECT_EQ(d.rejected_stale, 20u);
+  EXPECT_EQ(d.rejected_time_jump, 20u);
+  EXPECT_EQ(d.timeline_resets, 0u);
+  EXPECT_EQ(dirty.outputs, clean.outputs);
+  EXPECT_EQ(dirty.final_state, clean.final_state);
+}
+
+// GIVEN joint samples delivered 10 ms late relative to the IMU (two topics, two DDS readers)
+// THEN the fusion buffer restores stamp order: same estimate as in-order delivery, nothing dropped.
+TEST(NavFuserInput, CrossStreamReorderingWithinTheFusionDelay) {
+  const robot_sim::DriveProfile profile = robot_sim::example_drive_profile();
+  const robot_sim::SensorParams sensors = noisy_sensors(7);
+  const NavFuserParams params = params_for(profile, sensors);
+  const RunStats in_order = run_drive(profile, sensors, params, 10.0);
+  std::vector<robot_sim::JointReading> held;
+  const auto delay_joints = [&](robot_sim::SensorBatch& b) {
+    std::swap(held, b.joints);
+    if (!b.imu.empty() && b.imu.back().t >= from_seconds(10.0)) {  // last chunk: deliver what is held
+      b.joints.insert(b.joints.end(), held.begin(), held.end());
+      held.clear();
+    }
+  };
+  const RunStats late = run_drive(profile, sensors, params, 10.0, delay_joints);
+  EXPECT_EQ(late.diagnostics.rejected_out_of_order, 0u);
+  EXPECT_EQ(late.final_state, in_order.final_state);
+}
+
+// GIVEN a stream that moves to a new timeline (e.g. a dataset loop restarting 100 s later)
+// THEN after input.time_jump_accept_count samples the fuser follows it and keeps producing outputs.
+TEST(NavFuserInput, PersistentTimeJumpStartsANewTimeline) {
+  NavFuser fuser;
+  std::vector<NavOutput> out;
+  for (int k = 0; k < 100; ++k) {
+    fuser.add_joints(JointSample{k * 10'000'000LL, 0.0, 0.0, 0.0});
+    fuser.add_imu(ImuSample{k * 10'000'000LL, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 9.81)});
+  }
+  fuser.process(&out);
+  const std::size_t before = out.size();
+  const TimeNs t0 = 100'000'000'000LL;
+  for (int k = 0; k < 50; ++k) {
+    fuser.add_joints(JointSample{t0 + k * 10'000'000LL, 0.0, 0.0, 0.0});
+    fuser.add_imu(ImuSample{t0 + k * 10'000'000LL, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 9.81)});
+  }
+  fuser.process(&out);
+  EXPECT_EQ(fuser.diagnostics().timeline_resets, 1u);
+  EXPECT_GT(out.size(), before + 40);
+  EXPECT_GE(out.back().stamp, t0);
+}
+
+// GIVEN the drive and a 30 fps camera on the kicker
+// WHEN the camera pose is looked up at image stamps (between IMU samples)
+// THEN it matches the true camera pose (eq. 1-2) within the pose accuracy, and the history covers the last 2
+// s.
+TEST(NavFuserCamera, CameraPoseAtImageStamps) {
+  const robot_sim::DriveProfile profile = robot_sim::example_drive_profile();
+  const robot_sim::SensorParams sensors = noisy_sensors(8);
+  const NavFuserParams params = params_for(profile, sensors);
+  NavFuser fuser;
+  run_drive(profile, sensors, params, 30.0, {}, &fuser);
+  robot_sim::DriveSimulator truth(profile);
+  const geometry::Pose3 mount = pose_from_row_major(params.camera.T_kicker_camera);
+  const TimeNs newest = *fuser.camera_history().newest_stamp();
+  int checked = 0;
+  double max_pos = 0.0, max_ang = 0.0;
+  for (TimeNs t = 28'000'000'000LL + 16'666'667; t < newest; t += 33'333'333) {
+    const auto pose = fuser.camera_history().lookup(t);
+    ASSERT_TRUE(pose.has_value()) << t;
+    const robot_sim::RobotTruth tr = truth.at(t);
+    const geometry::Pose3 expected = geometry::camera_pose_in_world(tr.pose, tr.kicker_rad, mount);
+    max_pos = std::max(max_pos, (pose->translation - expected.translation).norm());
+    max_ang = std::max(max_ang, pose->rotation.angularDistance(expected.rotation) * 180 / M_PI);
+    ++checked;
+  }
+  std::printf("camera pose at %d image stamps: max position error %.3f m, max rotation error %.3f deg\n",
+              checked, max_pos, max_ang);
+  EXPECT_GE(checked, 55);
+  EXPECT_LT(max_pos, 0.3);
+  EXPECT_LT(max_ang, 1.0);
+  EXPECT_GE(to_seconds(newest - *fuser.camera_history().oldest_stamp()), 2.5);
+}
+
+}  // namespace
+}  // namespace msl::nav_fuser
