@@ -1,0 +1,90 @@
+// msl-export: a recording as dataset files (DATASET.md).
+//   msl-export FILE.mcap --list
+//   msl-export FILE.mcap --topic /ball/tracks --csv tracks.csv [--topic T --csv F]...
+//   msl-export FILE.mcap --dataset DIR [--image-topic T] [--imu-topic T] [--joints-topic T]
+// Exit 0 on success, 1 on an error, 3 when the file is damaged (what came before the damage was exported).
+#include <cstdio>
+#include <iostream>
+#include <map>
+
+#include "exporter.hpp"
+
+namespace {
+int usage(const char* argv0) {
+  std::cerr << "usage: " << argv0
+            << " FILE.mcap [--list] [--topic TOPIC --csv OUT.csv]... [--dataset DIR] [--image-topic T]"
+               " [--imu-topic T] [--joints-topic T]\n";
+  return 2;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return usage(argv[0]);
+  const std::string file = argv[1];
+  msl::recorder::ExportOptions options;
+  bool list = false;
+  std::string topic;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
+    if (a == "--list") {
+      list = true;
+    } else if (a == "--topic") {
+      topic = value();
+    } else if (a == "--csv") {
+      const std::string out = value();
+      if (topic.empty() || out.empty()) return usage(argv[0]);
+      options.csv.emplace_back(topic, out);
+      topic.clear();
+    } else if (a == "--dataset") {
+      options.dataset_dir = value();
+    } else if (a == "--image-topic") {
+      options.image_topic = value();
+    } else if (a == "--imu-topic") {
+      options.imu_topic = value();
+    } else if (a == "--joints-topic") {
+      options.joints_topic = value();
+    } else {
+      std::cerr << "msl-export: unknown argument '" << a << "'\n";
+      return usage(argv[0]);
+    }
+  }
+  msl::recorder::McapReader reader;
+  if (!reader.open(file)) {
+    std::cerr << "msl-export: " << reader.error() << "\n";
+    return 1;
+  }
+  if (list) {
+    std::map<std::uint16_t, std::uint64_t> counts;
+    msl::recorder::mcap::MessageView m;
+    while (reader.next(&m)) ++counts[m.channel_id];
+    for (const auto& [id, c] : reader.channels()) {
+      const auto* s = reader.schema(c.schema_id);
+      std::printf("%s %s %llu\n", c.topic.c_str(), s ? s->name.c_str() : "-",
+                  static_cast<unsigned long long>(counts[id]));
+    }
+    const bool closed = reader.read_summary().has_value();
+    std::printf("status: %s\n", reader.end() == msl::recorder::ReadEnd::kDamaged
+                                    ? ("damaged: " + reader.error()).c_str()
+                                : closed ? "closed"
+                                         : "not closed (no summary)");
+    return reader.end() == msl::recorder::ReadEnd::kDamaged ? 3 : 0;
+  }
+  if (options.csv.empty() && options.dataset_dir.empty()) return usage(argv[0]);
+  try {
+    const auto r = msl::recorder::export_recording(reader, options);
+    for (const auto& [name, rows] : r.rows)
+      std::printf("msl-export: %s %llu rows\n", name.c_str(), static_cast<unsigned long long>(rows));
+    if (r.undecodable || r.skipped)
+      std::printf("msl-export: %llu undecodable, %llu skipped messages\n",
+                  static_cast<unsigned long long>(r.undecodable), static_cast<unsigned long long>(r.skipped));
+    if (!r.damage.empty()) {
+      std::cerr << "msl-export: damaged recording: " << r.damage << " (exported what came before)\n";
+      return 3;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "msl-export: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

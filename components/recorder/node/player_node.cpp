@@ -1,0 +1,202 @@
+#include "player_node.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <thread>
+
+#include "msl/recorder/mcap_reader.hpp"
+#include "msl/recorder/message_definitions.hpp"
+#include "msl/recorder/qos_profile.hpp"
+#include "raw_participant.hpp"
+#include "raw_type.hpp"
+
+namespace msl::recorder {
+
+namespace dds = eprosima::fastdds::dds;
+
+void declare_player_params(params::ParameterSet& s, PlayerParams* p) {
+  s.declare("input", &p->input, "MCAP file to play").required();
+  s.declare("topics", &p->topics, "ROS topics to play; empty = all");
+  s.declare("exclude", &p->exclude, "ROS topics not played");
+  s.declare("rate", &p->rate, "playback speed factor").range(1e-3, 1e3);
+  s.declare("as_fast_as_possible", &p->as_fast_as_possible, "ignore the recorded timing");
+  s.declare("start_offset_s", &p->start_offset_s, "skip this much of the recording [s]").range(0, 1e7);
+  s.declare("loop", &p->loop, "start over at the end");
+  s.declare("wait_for_subscribers", &p->wait_for_subscribers,
+            "matched readers each played topic needs before playing starts")
+      .range(0, 100);
+  s.declare("match_timeout_s", &p->match_timeout_s, "give up waiting for subscribers after [s]")
+      .range(0, 3600);
+  s.declare("default_depth", &p->default_depth, "writer depth when the recording has none [samples]")
+      .range(1, 100000);
+  s.declare("linger_s", &p->linger_s, "keep the writers after the last message [s]").range(0, 600);
+}
+
+namespace {
+
+struct Output {
+  std::string topic;
+  dds::DataWriter* writer = nullptr;
+  std::uint64_t published = 0;
+};
+
+Qos offered_qos(const std::string& metadata, std::uint32_t default_depth) {
+  Qos q{Reliability::kBestEffort, Durability::kVolatile, 0};
+  std::vector<OfferedQos> profiles;
+  try {
+    profiles = parse_offered_qos_profiles(metadata);
+  } catch (const std::exception&) {
+  }
+  if (profiles.empty()) return Qos{Reliability::kReliable, Durability::kVolatile, default_depth};
+  // Offer the strongest QoS any recorded publisher offered: every recorded subscriber then matches.
+  for (const auto& p : profiles) {
+    if (p.reliability == Reliability::kReliable) q.reliability = Reliability::kReliable;
+    if (p.durability == Durability::kTransientLocal) q.durability = Durability::kTransientLocal;
+    q.depth = std::max(q.depth, p.depth);
+  }
+  if (q.depth == 0) q.depth = default_depth;
+  return q;
+}
+
+}  // namespace
+
+int run_player(runtime::Node& node, const PlayerParams& p) {
+  McapReader reader;
+  if (!reader.open(p.input)) {
+    node.log().error(reader.error());
+    return 1;
+  }
+  // Channels: from the summary of a closed file, else from one streaming pass (which also finds any damage).
+  std::map<std::uint16_t, mcap::Channel> channels;
+  std::map<std::uint16_t, mcap::Schema> schemas;
+  std::string damage;
+  std::uint64_t valid_messages = 0;
+  TimeNs first_log_time = -1;
+  if (auto summary = reader.read_summary(); summary && summary->statistics) {
+    for (auto& c : summary->channels) channels[c.id] = c;
+    for (auto& s : summary->schemas) schemas[s.id] = s;
+    valid_messages = summary->statistics->message_count;
+    first_log_time = static_cast<TimeNs>(summary->statistics->message_start_time);
+  }
+  if (channels.empty()) {
+    node.log().warn(reader.summary_error().empty() ? p.input + ": no summary" : reader.summary_error());
+    mcap::MessageView m;
+    while (reader.next(&m)) {
+      if (first_log_time < 0 || static_cast<TimeNs>(m.log_time) < first_log_time)
+        first_log_time = static_cast<TimeNs>(m.log_time);
+      ++valid_messages;
+    }
+    if (reader.end() == ReadEnd::kDamaged) damage = reader.error();
+    channels = reader.channels();
+    schemas = reader.schemas();
+    reader.rewind();
+    if (!damage.empty())
+      node.log().error("damaged recording: " + damage + "; playing the " + std::to_string(valid_messages) +
+                       " messages before it");
+    else
+      node.log().warn(p.input + " was not closed (no summary); playing its " +
+                      std::to_string(valid_messages) + " messages");
+  }
+  if (valid_messages == 0) {
+    node.log().error(p.input + ": no message to play" + (damage.empty() ? "" : " (" + damage + ")"));
+    return 1;
+  }
+
+  RawParticipant raw(node.options(), qualified_name(node.options().ns, node.options().name) + "_raw");
+  std::map<std::uint16_t, Output> outputs;
+  for (const auto& [id, c] : channels) {
+    const bool selected =
+        (p.topics.empty() || std::find(p.topics.begin(), p.topics.end(), c.topic) != p.topics.end()) &&
+        std::find(p.exclude.begin(), p.exclude.end(), c.topic) == p.exclude.end();
+    if (!selected) continue;
+    auto s = schemas.find(c.schema_id);
+    const std::string dds_type = s == schemas.end() ? "" : dds_type_from_ros(s->second.name);
+    if (c.message_encoding != "cdr" || dds_type.empty()) {
+      node.log().warn("topic " + c.topic + ": not a ROS 2 CDR channel; skipped");
+      continue;
+    }
+    auto meta = c.metadata.find("offered_qos_profiles");
+    const Qos qos = offered_qos(meta == c.metadata.end() ? "" : meta->second, p.default_depth);
+    Output out;
+    out.topic = c.topic;
+    out.writer = raw.create_writer("rt" + c.topic, dds_type, qos);
+    outputs[id] = out;
+    node.log().info("playing " + c.topic + " [" + s->second.name + "]");
+  }
+  if (outputs.empty()) {
+    node.log().error("none of the requested topics is in " + p.input);
+    return 1;
+  }
+
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(p.match_timeout_s);
+  for (;;) {
+    bool all = true;
+    for (auto& [id, o] : outputs) {
+      dds::PublicationMatchedStatus st;
+      o.writer->get_publication_matched_status(st);
+      if (st.current_count < p.wait_for_subscribers) all = false;
+    }
+    if (all) break;
+    if (!node.ok()) return 0;
+    if (std::chrono::steady_clock::now() > deadline) {
+      node.log().error("subscribers did not match within " + std::to_string(p.match_timeout_s) + " s");
+      return 1;
+    }
+    node.spin_once(std::chrono::milliseconds(10));
+  }
+
+  node.diagnostics().set_status(runtime::Level::kOk, "playing " + p.input);
+  const TimeNs start = first_log_time + from_seconds(p.start_offset_s);
+  RawSample sample;
+  std::uint64_t total = 0;
+  do {
+    reader.rewind();
+    const auto wall0 = std::chrono::steady_clock::now();
+    mcap::MessageView m;
+    while (node.ok() && reader.next(&m)) {
+      auto it = outputs.find(m.channel_id);
+      if (it == outputs.end() || static_cast<TimeNs>(m.log_time) < start) continue;
+      if (!p.as_fast_as_possible) {
+        const auto due = wall0 + std::chrono::nanoseconds(static_cast<std::int64_t>(
+                                     static_cast<double>(static_cast<TimeNs>(m.log_time) - start) / p.rate));
+        while (node.ok() && std::chrono::steady_clock::now() < due)
+          node.spin_once(std::min<std::chrono::nanoseconds>(due - std::chrono::steady_clock::now(),
+                                                            std::chrono::milliseconds(50)));
+      }
+      sample.view = m.data;
+      sample.view_size = m.size;
+      if (it->second.writer->write(&sample)) {
+        ++it->second.published;
+        ++total;
+        node.diagnostics().increment(it->second.topic + " published");
+      } else {
+        node.diagnostics().increment(it->second.topic + " failed");
+      }
+    }
+    if (reader.end() == ReadEnd::kDamaged && damage.empty()) {
+      damage = reader.error();
+      node.log().error("damaged recording: " + damage + "; played the messages before it");
+    }
+  } while (p.loop && node.ok());
+
+  // Let reliable readers acknowledge before the writers go away.
+  const auto linger_end =
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(p.linger_s));
+  for (auto& [id, o] : outputs) {
+    const auto left = std::max<std::chrono::nanoseconds>(
+        std::chrono::nanoseconds(0),
+        std::chrono::duration_cast<std::chrono::nanoseconds>(linger_end - std::chrono::steady_clock::now()));
+    o.writer->wait_for_acknowledgments(
+        eprosima::fastrtps::Duration_t(static_cast<double>(left.count()) * 1e-9));
+  }
+  for (auto& [id, o] : outputs)
+    std::printf("player: %s published %llu\n", o.topic.c_str(), static_cast<unsigned long long>(o.published));
+  std::printf("player: %llu messages%s\n", static_cast<unsigned long long>(total),
+              damage.empty() ? "" : " (damaged file, valid part only)");
+  std::fflush(stdout);
+  return damage.empty() ? 0 : 3;
+}
+
+}  // namespace msl::recorder

@@ -1,0 +1,2 @@
+add_executable(msl_recorder_bench bench_mcap_writer.cpp)
+target_link_libraries(msl_recorder_bench PRIVATE msl_recorder_core benchmark::benchmark)

@@ -1,0 +1,24 @@
+# Recorder, player and msl-export as real processes over real DDS (domains 90-99).
+set(rec_bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set(rec_here ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_executable(msl_rec_test_pub rec_test_pub.cpp)
+target_link_libraries(msl_rec_test_pub PRIVATE msl_runtime)
+
+# The whole pipeline load for 60 s (the issue asks for 60 s; DURATION is the script's third argument).
+add_test(NAME integration.recorder_nothing_lost
+         COMMAND ${rec_here}/nothing_lost.sh ${rec_bin} 90 60 ${CMAKE_SOURCE_DIR}/tests)
+set_tests_properties(integration.recorder_nothing_lost PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
+
+add_test(NAME integration.recorder_sigkill COMMAND ${rec_here}/sigkill.sh ${rec_bin} 91 ${CMAKE_SOURCE_DIR}/tests)
+set_tests_properties(integration.recorder_sigkill PROPERTIES TIMEOUT 120)
+
+add_test(NAME integration.recorder_write_error COMMAND ${rec_here}/write_error.sh ${rec_bin} 92)
+set_tests_properties(integration.recorder_write_error PROPERTIES TIMEOUT 60)
+
+# msl_estimator_feed is defined by tests/integration/CMakeLists.txt (same bin/ folder).
+if(TARGET msl_trajectory_estimator AND TARGET msl_te_scene_sim)
+  add_test(NAME integration.recorder_estimator_replay
+           COMMAND ${rec_here}/estimator_replay.sh ${rec_bin} 93 ${CMAKE_SOURCE_DIR}/config/trajectory_estimator.yaml)
+  set_tests_properties(integration.recorder_estimator_replay PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+endif()

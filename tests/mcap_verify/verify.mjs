@@ -1,0 +1,189 @@
+// Independent check of a recording with readers nobody here wrote: @mcap/core (McapIndexedReader for a
+// closed file, McapStreamReader for a killed one) and @foxglove/rosmsg + @foxglove/rosmsg2-serialization
+// decoding every message from the schema embedded in the file. Messages of the recorder test publisher
+// (tests/integration/recorder/rec_test_pub.cpp, same formulas) are compared field by field.
+//   node verify.mjs FILE --mode indexed|stream [--expect TOPIC=COUNT]... [--test-topics]
+// Prints "verify: TOPIC COUNT" per topic, then "verify: OK"; exit 1 on any mismatch.
+import { open } from "node:fs/promises";
+import { McapIndexedReader, McapStreamReader } from "@mcap/core";
+import { parse } from "@foxglove/rosmsg";
+import { MessageReader } from "@foxglove/rosmsg2-serialization";
+
+const args = process.argv.slice(2);
+const file = args[0];
+let mode = "indexed";
+const expect = new Map();
+let testTopics = false;
+for (let i = 1; i < args.length; i++) {
+  if (args[i] === "--mode") mode = args[++i];
+  else if (args[i] === "--expect") {
+    const [t, n] = args[++i].split("=");
+    expect.set(t, Number(n));
+  } else if (args[i] === "--test-topics") testTopics = true;
+  else throw new Error(`unknown argument ${args[i]}`);
+}
+
+const errors = [];
+const fail = (msg) => {
+  if (errors.length < 20) console.error(`verify: ${msg}`);
+  errors.push(msg);
+};
+
+// --- what rec_test_pub published ---
+const BASE = 1000n * 1000000000n;
+const stampNs = (s) => BigInt(s.sec) * 1000000000n + BigInt(s.nanosec);
+const indexOf = (msg, periodNs) => {
+  const d = stampNs(msg.header.stamp) - BASE;
+  if (d < 0n || d % periodNs !== 0n) return -1;
+  return Number(d / periodNs);
+};
+const eq = (a, b, what) => {
+  if (a !== b) fail(`${what}: ${a} != ${b}`);
+};
+const near = (a, b, what) => {
+  if (!(Math.abs(a - b) <= 1e-12)) fail(`${what}: ${a} != ${b}`);
+};
+const checks = {
+  "/camera/image_raw": {
+    period: 1000000000n / 30n,
+    check(m, i) {
+      eq(m.header.frame_id, "camera", "image frame_id");
+      eq(m.height, 480, "image height");
+      eq(m.width, 640, "image width");
+      eq(m.encoding, "bgr8", "image encoding");
+      eq(m.is_bigendian, 0, "image is_bigendian");
+      eq(m.step, 1920, "image step");
+      eq(m.data.length, 921600, "image data size");
+      const idx = m.data[0] | (m.data[1] << 8) | (m.data[2] << 16) | (m.data[3] << 24);
+      eq(idx, i, "image data[0..3]");
+      for (let k = 4; k < m.data.length; k += 4099) eq(m.data[k], (k * 7) & 255, `image data[${k}]`);
+    },
+  },
+  "/robot/imu": {
+    period: 1000000000n / 200n,
+    check(m, i) {
+      eq(m.header.frame_id, "imu", "imu frame_id");
+      eq(m.orientation.x, 0, "orientation.x");
+      near(m.orientation.z, Math.sin(i * 0.001), "orientation.z");
+      near(m.orientation.w, Math.cos(i * 0.001), "orientation.w");
+      eq(m.orientation_covariance.length, 9, "orientation_covariance size");
+      eq(m.orientation_covariance[0], i, "orientation_covariance[0]");
+      eq(m.angular_velocity.x, i * 0.001, "angular_velocity.x");
+      eq(m.angular_velocity.y, -i * 0.002, "angular_velocity.y");
+      eq(m.angular_velocity.z, 0.5, "angular_velocity.z");
+      eq(m.linear_acceleration.x, 0.1, "linear_acceleration.x");
+      eq(m.linear_acceleration.y, 0.2, "linear_acceleration.y");
+      eq(m.linear_acceleration.z, 9.81 + i * 1e-4, "linear_acceleration.z");
+    },
+  },
+  "/robot/joint_states": {
+    period: 1000000000n / 100n,
+    check(m, i) {
+      eq(m.header.frame_id, "base_link", "joints frame_id");
+      eq(m.name.join(","), "left_wheel,right_wheel,kicker", "joint names");
+      eq(m.position[0], i * 0.01, "position[0]");
+      eq(m.position[1], -i * 0.01, "position[1]");
+      eq(m.position[2], i * 0.001, "position[2]");
+      eq(Array.from(m.velocity).join(","), "1,-1,0.1", "velocity");
+      eq(m.effort.length, 0, "effort size");
+    },
+  },
+};
+
+// --- decoding from the embedded schema ---
+const schemas = new Map();
+const channels = new Map();
+const decoders = new Map();
+const counts = new Map();
+const nextIndex = new Map();
+const decoderFor = (channelId) => {
+  let d = decoders.get(channelId);
+  if (d) return d;
+  const channel = channels.get(channelId);
+  const schema = schemas.get(channel.schemaId);
+  if (!schema || schema.encoding !== "ros2msg") throw new Error(`channel ${channel.topic}: no ros2msg schema`);
+  if (channel.messageEncoding !== "cdr") throw new Error(`channel ${channel.topic}: encoding ${channel.messageEncoding}`);
+  if (!channel.metadata.get("offered_qos_profiles")) fail(`channel ${channel.topic}: no offered_qos_profiles`);
+  const text = new TextDecoder().decode(schema.data);
+  if (schema.name !== channel.schemaName && !/^[a-z0-9_]+\/msg\/[A-Za-z0-9_]+$/.test(schema.name))
+    fail(`schema name ${schema.name} is not pkg/msg/Type`);
+  // rosbag2 names dependencies "MSG: pkg/msg/Type" while .msg fields say "pkg/Type"; @foxglove/rosmsg matches
+  // qualified names literally, so the delimiter lines are rewritten to the field form first.
+  const fieldForm = text.replace(/^MSG: ([^/\s]+)\/msg\/([^\s]+)/gm, "MSG: $1/$2");
+  d = new MessageReader(parse(fieldForm, { ros2: true }));
+  decoders.set(channelId, d);
+  return d;
+};
+const onMessage = (msg) => {
+  const channel = channels.get(msg.channelId);
+  if (!channel) return fail(`message on unknown channel ${msg.channelId}`);
+  let decoded;
+  try {
+    decoded = decoderFor(msg.channelId).readMessage(msg.data);
+  } catch (e) {
+    return fail(`${channel.topic}: cannot decode: ${e.message}`);
+  }
+  counts.set(channel.topic, (counts.get(channel.topic) ?? 0) + 1);
+  const c = testTopics ? checks[channel.topic] : undefined;
+  if (!c) return;
+  const i = indexOf(decoded, c.period);
+  const want = nextIndex.get(channel.topic) ?? 0;
+  if (i !== want) fail(`${channel.topic}: message ${want} has stamp index ${i} (lost, duplicated or reordered)`);
+  nextIndex.set(channel.topic, i + 1);
+  c.check(decoded, i);
+  if (msg.publishTime === 0n || msg.logTime === 0n) fail(`${channel.topic}: zero log or publish time`);
+};
+
+const handle = await open(file, "r");
+const size = (await handle.stat()).size;
+if (mode === "indexed") {
+  const readable = {
+    size: async () => BigInt(size),
+    read: async (offset, length) => {
+      const buf = new Uint8Array(Number(length));
+      await handle.read(buf, 0, Number(length), Number(offset));
+      return buf;
+    },
+  };
+  const reader = await McapIndexedReader.Initialize({ readable });
+  eq(reader.header.profile, "ros2", "header profile");
+  for (const [id, s] of reader.schemasById) schemas.set(id, s);
+  for (const [id, c] of reader.channelsById) channels.set(id, c);
+  let n = 0n;
+  for await (const msg of reader.readMessages({ validateCrcs: true })) {
+    onMessage(msg);
+    n++;
+  }
+  if (!reader.statistics) fail("no statistics record");
+  else eq(reader.statistics.messageCount, n, "statistics message_count");
+} else {
+  const reader = new McapStreamReader({ validateCrcs: true });
+  const block = new Uint8Array(8 << 20);
+  let offset = 0;
+  let sawHeader = false;
+  while (offset < size) {
+    const { bytesRead } = await handle.read(block, 0, block.length, offset);
+    if (bytesRead === 0) break;
+    offset += bytesRead;
+    reader.append(block.slice(0, bytesRead));
+    for (let r; (r = reader.nextRecord()); ) {
+      if (r.type === "Header") {
+        sawHeader = true;
+        eq(r.profile, "ros2", "header profile");
+      } else if (r.type === "Schema") schemas.set(r.id, r);
+      else if (r.type === "Channel") channels.set(r.id, r);
+      else if (r.type === "Message") onMessage(r);
+    }
+  }
+  if (!sawHeader) fail("no header");
+  console.log(`verify: stream reader done=${reader.done()} unparsed_bytes=${reader.bytesRemaining()}`);
+}
+await handle.close();
+
+for (const [topic, n] of [...counts].sort()) console.log(`verify: ${topic} ${n}`);
+for (const [topic, n] of expect) eq(counts.get(topic) ?? 0, n, `count of ${topic}`);
+if (errors.length) {
+  console.error(`verify: FAILED (${errors.length} problems)`);
+  process.exit(1);
+}
+console.log("verify: OK");
