@@ -1,0 +1,82 @@
+// Judges published ball tracks against ground truth, flight by flight: when a track confirmed, how far its
+// predicted landing point was from the true one N frames after the kick and on the last frame before impact,
+// and which other tracks confirmed meanwhile (false positives). DDS-free; used by msl_sim_report and
+// msl-eval.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "msl/common/time.hpp"
+
+namespace msl::evaluation {
+
+/// Ground-truth ball state (world frame, ball centre) [m, m/s].
+struct TruthSample {
+  TimeNs stamp = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  bool in_flight = false;
+};
+
+/// One track of one /ball/tracks message.
+struct TrackSample {
+  std::uint32_t id = 0;
+  bool confirmed = false;  ///< phase ml or ekf
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  bool has_impact = false;
+  Eigen::Vector2d impact = Eigen::Vector2d::Zero();
+};
+
+/// Outcome of one flight (kick to first floor contact).
+struct FlightResult {
+  TimeNs kick = 0;
+  TimeNs landing = 0;
+  Eigen::Vector2d true_landing = Eigen::Vector2d::Zero();
+  std::optional<std::uint32_t> track_id;  ///< the track that followed the ball
+  int frames_to_confirm = -1;             ///< frames from the kick to its first confirmed update
+  std::optional<double>
+      error_at_10_frames;  ///< landing-point error [m] of the prediction 10 frames after the kick
+  std::optional<double> error_at_20_frames;
+  std::optional<double> error_last_frame;   ///< of the last prediction before the true impact
+  std::vector<std::uint32_t> false_tracks;  ///< other tracks confirmed during the flight
+};
+
+class FlightEvaluator {
+ public:
+  /// Radius around the true ball within which a confirmed track counts as the ball's [m].
+  explicit FlightEvaluator(double match_radius_m = 1.0, double ball_radius_m = 0.11)
+      : match_radius_m_(match_radius_m), ball_radius_m_(ball_radius_m) {}
+  void add_truth(const TruthSample& s);
+  /// One frame of tracks, stamped with the image time.
+  void add_frame(TimeNs stamp, const std::vector<TrackSample>& tracks);
+  /// Flights that ended (landed) so far, plus the one in progress if `include_open`.
+  std::vector<FlightResult> results(bool include_open = false) const;
+  /// A human-readable table of results().
+  std::string report(bool include_open = true) const;
+  std::uint64_t frames() const { return frames_; }
+
+ private:
+  struct Flight {
+    FlightResult result;
+    bool open = true;
+    int frames = 0;
+    std::optional<Eigen::Vector2d> last_prediction;
+    std::optional<Eigen::Vector2d> prediction_at_10;
+    std::optional<Eigen::Vector2d> prediction_at_20;
+    double max_height_m = 0.0;
+  };
+  std::optional<TruthSample> truth_at(TimeNs t) const;
+
+  double match_radius_m_;
+  double ball_radius_m_;
+  std::vector<TruthSample> truth_;
+  std::vector<Flight> flights_;
+  std::vector<std::uint32_t> ball_tracks_;
+  std::uint64_t frames_ = 0;
+};
+
+}  // namespace msl::evaluation
