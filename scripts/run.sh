@@ -4,7 +4,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dir=$(scripts/setup.sh release | tail -n 1)
-# Until every component of sim.yaml is built, the default is the two-process demo (real frames over DDS).
-deployment=${MSL_DEPLOYMENT:-config/deployments/demo.yaml}
-if [ $# -eq 0 ]; then set -- --duration 8s; fi
-exec "$dir/bin/msl-launch" "$deployment" "$@"
+# The simulated robot: renderer, robot_sim, detector, nav_fuser, estimator; sim_report prints the result.
+exec "$dir/bin/msl-launch" config/deployments/sim.yaml "$@"

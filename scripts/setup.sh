@@ -14,6 +14,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   procps iproute2
   cyclonedds-dev cyclonedds-tools
+  nodejs npm zlib1g-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,7 +1,7 @@
 include(GoogleTest)
 
 # Every unit test folder builds one gtest executable; every benchmarks folder Google Benchmark executables.
-foreach(component common geometry trajectory_estimator ball_detector scene nav_fuser camera_driver robot_sim recorder launcher)
+foreach(component common geometry trajectory_estimator scene ball_detector nav_fuser camera_driver robot_sim recorder evaluation launcher)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${component}/CMakeLists.txt)
     add_subdirectory(unit/${component})
   endif()

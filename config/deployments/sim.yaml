@@ -1,22 +1,27 @@
 # The default deployment: the whole system on one machine, no hardware. The synthetic renderer stands in for
-# the camera, robot_sim for the robot (wheels, IMU, and the ball's ground truth on /sim/ball_truth).
-#   msl-launch                      (= msl-launch sim)
-#   msl-launch sim --set SCENARIO=keeper_lob --set domain_id=12
+# the camera, robot_sim for the robot (wheels, IMU, and the ball's ground truth on /sim/ball_truth); sim_report
+# prints, at the end, each kick's track against the true landing point.
+#   msl-launch config/deployments/sim.yaml
+#   msl-launch config/deployments/sim.yaml --set SCENARIO=keeper_lob --set domain_id=12
 # Schema: example.yaml. Each component reads config/<component>.yaml; params here are only what differs.
+# The run ends when the camera reaches the end of the scenario (it is required).
 name: sim
 namespace: ${NAMESPACE:-}
 domain_id: ${ROS_DOMAIN_ID:-0}
 variables:
   SCENARIO: moving_lob          # config/scenarios/<SCENARIO>.yaml
-  RECORDING: /tmp/msl/recordings/sim.mcap
+  # Scenario time zero, shared by the renderer and robot_sim: the launch time plus a margin in which every
+  # process starts and matches, so the first kick is seen by a running pipeline.
+  START_MARGIN_S: "5"
 
 processes:
-  # The scene both the renderer and robot_sim follow; started first so their clocks agree.
   - name: robot_sim
     executable: msl_robot_sim
     config: ../robot_sim.yaml
-    params: {scenario: "${DEPLOYMENT_DIR}/../scenarios/${SCENARIO}.yaml"}
-    respawn: {policy: on-failure, max_retries: 3}
+    params:
+      scenario_path: "${DEPLOYMENT_DIR}/../scenarios/${SCENARIO}.yaml"
+      time_zero_ns: ${LAUNCH_TIME_NS}
+      time_zero_delay_s: ${START_MARGIN_S}
     required: true
 
   - name: camera_driver
@@ -24,33 +29,31 @@ processes:
     config: ../camera_driver.yaml
     params:
       source: synthetic
-      scenario: "${DEPLOYMENT_DIR}/../scenarios/${SCENARIO}.yaml"
-    depends_on: [{name: robot_sim, condition: healthy}]
-    respawn: {policy: on-failure, max_retries: 3}
+      synthetic.scenario: "${DEPLOYMENT_DIR}/../scenarios/${SCENARIO}.yaml"
+      time_zero_ns: ${LAUNCH_TIME_NS}
+      time_zero_delay_s: ${START_MARGIN_S}
+      exit_at_end: true
+    required: true
 
   - name: nav_fuser
     executable: msl_nav_fuser
     config: ../nav_fuser.yaml
-    depends_on: [{name: robot_sim, condition: healthy}]
+    params: {scenario_path: "${DEPLOYMENT_DIR}/../scenarios/${SCENARIO}.yaml"}
     respawn: {policy: on-failure, max_retries: 3}
 
   - name: ball_detector
     executable: msl_ball_detector
     config: ../ball_detector.yaml
-    depends_on: [{name: camera_driver, condition: healthy}]
     respawn: {policy: on-failure, max_retries: 3}
 
   - name: trajectory_estimator
     executable: msl_trajectory_estimator
     config: ../trajectory_estimator.yaml
-    depends_on:
-      - {name: ball_detector, condition: healthy}
-      - {name: nav_fuser, condition: healthy}
+    # No depends_on: nav_fuser reports healthy only once robot data flows, which is at scenario time zero;
+    # the estimator must be matched before then.
     respawn: {policy: on-failure, max_retries: 3}
 
-  # Records every topic to MCAP. It depends on nobody, so it starts at once and catches the first messages.
-  - name: recorder
-    executable: msl_recorder
-    config: ../recorder.yaml
-    params: {output: "${RECORDING}"}
-    stop_timeout_s: 10          # finishing the MCAP file (index, summary) can take a moment
+  # Judges /ball/tracks against /sim/ball_truth and prints the table when the run stops.
+  - name: sim_report
+    executable: msl_sim_report
+    stop_timeout_s: 3

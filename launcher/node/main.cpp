@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -142,6 +143,9 @@ int main(int argc, char** argv) {
   LoadOptions load;
   load.overrides = args.overrides;
   load.getenv = environment;
+  load.launch_time_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            std::chrono::system_clock::now().time_since_epoch())
+                            .count();
   LoadResult loaded = load_deployment(path, load);
   Deployment& d = loaded.deployment;
   if (args.status) {

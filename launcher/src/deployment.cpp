@@ -518,7 +518,8 @@ LoadResult parse_deployment(const std::string& yaml, const std::string& source, 
 
   // Variables: --set beats the environment, which beats the file's defaults (docker compose order).
   std::map<std::string, std::string> file_variables;
-  const std::map<std::string, std::string> builtins = {{"DEPLOYMENT_DIR", dir}};
+  const std::map<std::string, std::string> builtins = {
+      {"DEPLOYMENT_DIR", dir}, {"LAUNCH_TIME_NS", std::to_string(options.launch_time_ns)}};
   auto outer_lookup = [&](const std::string& name) -> std::optional<std::string> {
     if (auto it = builtins.find(name); it != builtins.end()) return it->second;
     if (auto it = set_variables.find(name); it != set_variables.end()) return it->second;

@@ -280,6 +280,19 @@ void EstimatorNode::publish(const FrameOutput& out) {
   markers_pub_->publish(markers);
 }
 
+std::string EstimatorNode::summary() const {
+  const ManagerCounters& c = manager_.counters();
+  return "frames " + std::to_string(c.frames_processed) + " processed, " +
+         std::to_string(c.frames_dropped_no_pose) + " without pose; candidates " +
+         std::to_string(c.candidates_in) + "; tracks " + std::to_string(c.tracks_created) + " created, " +
+         std::to_string(c.tracks_confirmed) + " confirmed; rejected " +
+         std::to_string(c.tracks_rejected_outside_field) + " outside field, " +
+         std::to_string(c.tracks_rejected_static) + " static, " +
+         std::to_string(c.tracks_rejected_moves_with_camera) + " moving with the camera, " +
+         std::to_string(c.tracks_rejected_not_ballistic) + " not ballistic; poses rejected " +
+         std::to_string(node_.diagnostics().counter("poses_rejected"));
+}
+
 void EstimatorNode::update_diagnostics() {
   auto& d = node_.diagnostics();
   const ManagerCounters& c = manager_.counters();

@@ -21,6 +21,8 @@ namespace msl::trajectory_estimator {
 class EstimatorNode {
  public:
   EstimatorNode(runtime::Node& node, const EstimatorParams& core, const EstimatorNodeParams& settings);
+  /// One line of the counters, logged at shutdown.
+  std::string summary() const;
 
  private:
   struct PendingFrame {

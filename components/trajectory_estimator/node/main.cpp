@@ -17,5 +17,6 @@ int main(int argc, char** argv) {
   signals.on_signal([&node](int) { node.request_shutdown(); });
   msl::trajectory_estimator::EstimatorNode estimator(node, core, settings);
   node.spin();
+  node.log().info(estimator.summary());
   return 0;
 }

@@ -2,6 +2,7 @@
 // DDS-free. The schema is documented in config/deployments/example.yaml.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <optional>
@@ -96,6 +97,9 @@ struct LoadOptions {
   std::vector<std::pair<std::string, std::string>> overrides;
   /// The environment (injected so tests do not depend on the real one); nullptr = none.
   std::function<std::optional<std::string>(const std::string&)> getenv;
+  /// Wall clock at launch [ns], the builtin ${LAUNCH_TIME_NS}: one time base every process of a run can share
+  /// (e.g. the simulated scenario's time zero). Injected so loading stays deterministic in tests.
+  std::int64_t launch_time_ns = 0;
 };
 
 struct LoadResult {
