@@ -13,13 +13,16 @@ packages=(
   libeigen3-dev libopencv-dev libceres-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   procps iproute2
-  cyclonedds-dev cyclonedds-tools
-  nodejs npm zlib1g-dev
+  cyclonedds-dev cyclonedds-tools zlib1g-dev
 )
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# Node.js for the independent MCAP check: a machine may already have its own build (with npm bundled, which
+# conflicts with Debian's npm package), so go by the commands rather than the package names.
+command -v node >/dev/null 2>&1 || missing+=(nodejs)
+command -v npm >/dev/null 2>&1 || missing+=(npm)
 if ((${#missing[@]})); then
   echo "setup: installing ${missing[*]}"
   sudo_cmd=()
