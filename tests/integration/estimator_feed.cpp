@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
   msl::runtime::NodeOptions options;
   if (auto code = msl::runtime::load_parameters(argc, argv, params, &options)) return *code;
   msl::runtime::Node node(options);
-  signals.on_signal([&node](int) { node.request_shutdown(); });
+  const auto on_signal = signals.on_signal([&node](int) { node.request_shutdown(); });
 
   auto info_pub = node.create_publisher<sensor_msgs::msg::CameraInfoPubSubType>(msl::topics::kCameraInfo);
   auto tf_pub = node.create_publisher<tf2_msgs::msg::TFMessagePubSubType>(msl::topics::kTf);

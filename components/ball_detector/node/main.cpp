@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   if (auto code = msl::runtime::load_parameters(argc, argv, params, &options)) return *code;
 
   msl::runtime::Node node(options);
-  signals.on_signal([&node](int) { node.request_shutdown(); });
+  const auto on_signal = signals.on_signal([&node](int) { node.request_shutdown(); });
   msl::ball_detector::BallDetectorNode detector(node, config);
   node.create_subscription<sensor_msgs::msg::ImagePubSubType>(
       config.image_topic, msl::topics::kImageRaw.qos,

@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
   }
 
   msl::runtime::Node node(options);
-  signals.on_signal([&node](int) { node.request_shutdown(); });
+  const auto on_signal = signals.on_signal([&node](int) { node.request_shutdown(); });
   auto image_pub = node.create_publisher<sensor_msgs::msg::ImagePubSubType>(msl::topics::kImageRaw);
   auto info_pub = node.create_publisher<sensor_msgs::msg::CameraInfoPubSubType>(msl::topics::kCameraInfo);
   sensor_msgs::msg::CameraInfo info;

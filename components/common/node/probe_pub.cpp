@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   if (auto code = msl::runtime::load_parameters(argc, argv, params, &options)) return *code;
 
   msl::runtime::Node node(options);
-  signals.on_signal([&node](int) { node.request_shutdown(); });
+  const auto on_signal = signals.on_signal([&node](int) { node.request_shutdown(); });
   const msl::Qos qos = p.reliability == "reliable" ? msl::qos::reliable(10) : msl::qos::sensor_data(1);
   auto pub = node.create_publisher<sensor_msgs::msg::ImagePubSubType>(p.topic, qos);
 

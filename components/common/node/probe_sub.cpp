@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   if (auto code = msl::runtime::load_parameters(argc, argv, params, &options)) return *code;
 
   msl::runtime::Node node(options);
-  signals.on_signal([&node](int) { node.request_shutdown(); });
+  const auto on_signal = signals.on_signal([&node](int) { node.request_shutdown(); });
   std::set<msl::TimeNs> stamps;
   std::vector<double> latency_ms;
   msl::TimeNs first = 0;
@@ -73,9 +73,10 @@ int main(int argc, char** argv) {
     if (p.expect > 0 && static_cast<std::int64_t>(stamps.size()) >= p.expect) break;
   }
   const auto received = static_cast<std::int64_t>(stamps.size());
-  std::printf("probe_sub: received %lld frames (expected %lld); latency p50 %.3f ms, p99 %.3f ms, max %.3f ms\n",
-              static_cast<long long>(received), static_cast<long long>(p.expect), percentile(latency_ms, 0.5),
-              percentile(latency_ms, 0.99), percentile(latency_ms, 1.0));
+  std::printf(
+      "probe_sub: received %lld frames (expected %lld); latency p50 %.3f ms, p99 %.3f ms, max %.3f ms\n",
+      static_cast<long long>(received), static_cast<long long>(p.expect), percentile(latency_ms, 0.5),
+      percentile(latency_ms, 0.99), percentile(latency_ms, 1.0));
   if (p.expect > 0 && received < static_cast<std::int64_t>(p.min_fraction * p.expect + 0.5 - 1e-9)) return 1;
   return 0;
 }

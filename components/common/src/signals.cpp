@@ -29,7 +29,12 @@ SignalWatcher::~SignalWatcher() {
   thread_.join();
 }
 
-void SignalWatcher::on_signal(std::function<void(int)> callback) {
+SignalWatcher::Registration SignalWatcher::on_signal(std::function<void(int)> callback) {
+  set_callback(std::move(callback));
+  return Registration(this);
+}
+
+void SignalWatcher::set_callback(std::function<void(int)> callback) {
   std::lock_guard<std::mutex> lock(mutex_);
   callback_ = std::move(callback);
 }

@@ -20,10 +20,9 @@ int main(int argc, char** argv) {
       .range(0.01, 10);
   msl::runtime::NodeOptions options;
   if (auto code = msl::runtime::load_parameters(argc, argv, params, &options)) return *code;
+  msl::evaluation::FlightEvaluator evaluator(match_radius_m);  // outlives the node whose callbacks use it
   msl::runtime::Node node(options);
-  signals.on_signal([&node](int) { node.request_shutdown(); });
-
-  msl::evaluation::FlightEvaluator evaluator(match_radius_m);
+  const auto on_signal = signals.on_signal([&node](int) { node.request_shutdown(); });
   node.create_subscription<msl_msgs::msg::BallStatePubSubType>(
       msl::topics::kBallTruth, [&](const msl_msgs::msg::BallState& m, const msl::runtime::SampleMeta&) {
         msl::evaluation::TruthSample s;

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   }
 
   msl::runtime::Node node(options);
-  signals.on_signal([&node](int) { node.request_shutdown(); });
+  const auto on_signal = signals.on_signal([&node](int) { node.request_shutdown(); });
   msl::nav_fuser::NavFuserNode fuser(node, p);
   node.log().info("running: fusing " + node.topic_name(msl::topics::kJointStates.name) + " + " +
                   node.topic_name(msl::topics::kImu.name));

@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
   msl::runtime::NodeOptions options;
   if (auto code = msl::runtime::load_parameters(argc, argv, params, &options)) return *code;
   msl::runtime::Node node(options);
-  signals.on_signal([&node](int) { node.request_shutdown(); });
+  const auto on_signal = signals.on_signal([&node](int) { node.request_shutdown(); });
   try {
     return msl::recorder::run_player(node, p);
   } catch (const std::exception& e) {

@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
     truth_for_topics = msl::robot_sim::drive_truth(msl::robot_sim::example_drive_profile());
 
   msl::runtime::Node node(options);
-  signals.on_signal([&node](int) { node.request_shutdown(); });
+  const auto on_signal = signals.on_signal([&node](int) { node.request_shutdown(); });
   auto joints_pub = node.create_publisher<sensor_msgs::msg::JointStatePubSubType>(msl::topics::kJointStates);
   auto imu_pub = node.create_publisher<sensor_msgs::msg::ImuPubSubType>(msl::topics::kImu);
   auto ball_pub = node.create_publisher<msl_msgs::msg::BallStatePubSubType>(msl::topics::kBallTruth);

@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   msl::trajectory_estimator::finish_estimator_params(settings, &core);
 
   msl::runtime::Node node(options);
-  signals.on_signal([&node](int) { node.request_shutdown(); });
+  const auto on_signal = signals.on_signal([&node](int) { node.request_shutdown(); });
   msl::trajectory_estimator::EstimatorNode estimator(node, core, settings);
   node.spin();
   node.log().info(estimator.summary());

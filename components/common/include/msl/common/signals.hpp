@@ -16,13 +16,27 @@ class SignalWatcher {
   SignalWatcher(const SignalWatcher&) = delete;
   SignalWatcher& operator=(const SignalWatcher&) = delete;
 
+  /// Clears the callback when destroyed: declare it after what the callback uses (the node), so a late signal
+  /// never reaches a destroyed object.
+  class Registration {
+   public:
+    explicit Registration(SignalWatcher* watcher) : watcher_(watcher) {}
+    ~Registration() { watcher_->set_callback({}); }
+    Registration(const Registration&) = delete;
+    Registration& operator=(const Registration&) = delete;
+
+   private:
+    SignalWatcher* watcher_;
+  };
+
   /// Called (on the watcher thread) at the first SIGINT or SIGTERM; a second one ends the process at once.
-  void on_signal(std::function<void(int)> callback);
+  [[nodiscard]] Registration on_signal(std::function<void(int)> callback);
   /// The signal received, or 0.
   int received() const { return received_.load(); }
 
  private:
   void run();
+  void set_callback(std::function<void(int)> callback);
   std::thread thread_;
   std::mutex mutex_;
   std::function<void(int)> callback_;
