@@ -33,6 +33,8 @@ void FlightEvaluator::add_truth(const TruthSample& s) {
   f.result.error_last_frame = error(f.last_prediction);
   f.result.error_at_10_frames = error(f.prediction_at_10);
   f.result.error_at_20_frames = error(f.prediction_at_20);
+  for (const auto& [frame, point] : f.predictions)
+    f.result.error_by_frame.emplace_back(frame, (point - f.result.true_landing).norm());
 }
 
 std::optional<TruthSample> FlightEvaluator::truth_at(TimeNs t) const {
@@ -61,6 +63,7 @@ void FlightEvaluator::add_frame(TimeNs stamp, const std::vector<TrackSample>& tr
         (t.position - truth->position).norm() < match_radius_m_) {
       f.result.track_id = t.id;
       f.result.frames_to_confirm = f.frames;
+      f.result.confirmed_stamp = stamp;
       ball_tracks_.push_back(t.id);
     } else if (!known_ball && f.result.track_id != t.id &&
                std::find(f.result.false_tracks.begin(), f.result.false_tracks.end(), t.id) ==
@@ -69,6 +72,7 @@ void FlightEvaluator::add_frame(TimeNs stamp, const std::vector<TrackSample>& tr
     }
     if (f.result.track_id == t.id && t.has_impact) {
       f.last_prediction = t.impact;
+      f.predictions.emplace_back(f.frames, t.impact);
       // The newest prediction up to frame N is what the robot had at frame N.
       if (f.frames <= 10) f.prediction_at_10 = t.impact;
       if (f.frames <= 20) f.prediction_at_20 = t.impact;

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "msl/common/time.hpp"
@@ -43,6 +44,10 @@ struct FlightResult {
   std::optional<double> error_at_20_frames;
   std::optional<double> error_last_frame;   ///< of the last prediction before the true impact
   std::vector<std::uint32_t> false_tracks;  ///< other tracks confirmed during the flight
+  TimeNs confirmed_stamp = 0;               ///< image stamp of the track's first confirmed update (0: none)
+  /// Landing-point error [m] of every prediction of the track, against frames since the kick (the same
+  /// counting as frames_to_confirm); filled when the flight lands.
+  std::vector<std::pair<int, double>> error_by_frame;
 };
 
 class FlightEvaluator {
@@ -58,6 +63,10 @@ class FlightEvaluator {
   /// A human-readable table of results().
   std::string report(bool include_open = true) const;
   std::uint64_t frames() const { return frames_; }
+  /// Radius a confirmed track must come within to count as the ball [m].
+  double match_radius_m() const { return match_radius_m_; }
+  /// True ball position at t, linearly interpolated; none outside the truth received so far.
+  std::optional<TruthSample> truth_at(TimeNs t) const;
 
  private:
   struct Flight {
@@ -67,9 +76,9 @@ class FlightEvaluator {
     std::optional<Eigen::Vector2d> last_prediction;
     std::optional<Eigen::Vector2d> prediction_at_10;
     std::optional<Eigen::Vector2d> prediction_at_20;
+    std::vector<std::pair<int, Eigen::Vector2d>> predictions;  // (frames since the kick, impact point)
     double max_height_m = 0.0;
   };
-  std::optional<TruthSample> truth_at(TimeNs t) const;
 
   double match_radius_m_;
   double ball_radius_m_;

@@ -1,0 +1,195 @@
+// msl-eval DATASET_DIR [--out DIR] [--config-dir DIR] [--set COMPONENT.KEY=VALUE]... [--match-radius M]
+// Runs ball detector, nav fuser and trajectory estimator cores on a DATASET.md folder as fast as the CPU
+// allows and writes tracks.csv, metrics.json and report.html into the output folder; prints the
+// msl_sim_report table. Exit codes: 0 done, 1 unusable dataset or unwritable output, 2 bad arguments or
+// configuration (file, line and key named).
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "ball_detector_node.hpp"
+#include "estimator_params.hpp"
+#include "msl/evaluation/html_report.hpp"
+#include "msl/evaluation/offline_metrics.hpp"
+#include "msl/evaluation/offline_run.hpp"
+#include "msl/scene/scenario.hpp"
+#include "nav_fuser_params.hpp"
+#include "scenario_params.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kUsage =
+    "usage: msl-eval DATASET_DIR [--out DIR] [--config-dir DIR] [--set COMPONENT.KEY=VALUE]...\n"
+    "                [--match-radius M] [--quiet]\n"
+    "  DATASET_DIR   a dataset folder (ASL/EuRoC layout + joints0, see shared/design/DATASET.md)\n"
+    "  --out DIR     output folder (default DATASET_DIR/eval): tracks.csv, metrics.json, report.html\n"
+    "  --config-dir  folder of ball_detector.yaml, nav_fuser.yaml, trajectory_estimator.yaml\n"
+    "                (default " MSL_CONFIG_DIR
+    ")\n"
+    "  --set         override one key, e.g. --set trajectory_estimator.ml.min_measurements=8\n"
+    "  --match-radius  a confirmed track this close to the true ball follows it [m] (default 1.0)\n"
+    "The dataset's own sensor files override the nav fuser config: robot.yaml (initial pose),\n"
+    "joints0/sensor.yaml (wheels), imu0/sensor.yaml (gyro noise), cam0/sensor.yaml (T_BS camera mount).\n";
+
+bool write_file(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+  return static_cast<bool>(out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string dataset, out_dir, config_dir = MSL_CONFIG_DIR;
+  std::vector<std::string> overrides;
+  double match_radius_m = 1.0;
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "msl-eval: %s needs a value\n%s", a.c_str(), kUsage);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::printf("%s", kUsage);
+      return 0;
+    } else if (a == "--out") {
+      out_dir = value();
+    } else if (a == "--config-dir") {
+      config_dir = value();
+    } else if (a == "--set") {
+      overrides.push_back(value());
+    } else if (a == "--match-radius") {
+      char* end = nullptr;
+      const std::string v = value();
+      match_radius_m = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0' || !(match_radius_m > 0)) {
+        std::fprintf(stderr, "msl-eval: --match-radius needs a positive number, got '%s'\n", v.c_str());
+        return 2;
+      }
+    } else if (a == "--quiet") {
+      quiet = true;
+    } else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "msl-eval: unknown option '%s'\n%s", a.c_str(), kUsage);
+      return 2;
+    } else if (dataset.empty()) {
+      dataset = a;
+    } else {
+      std::fprintf(stderr, "msl-eval: one dataset folder only ('%s' and '%s')\n", dataset.c_str(), a.c_str());
+      return 2;
+    }
+  }
+  if (dataset.empty()) {
+    std::fprintf(stderr, "%s", kUsage);
+    return 2;
+  }
+  if (out_dir.empty()) out_dir = (fs::path(dataset) / "eval").string();
+
+  // The components' own loaders, on the same files the live nodes read.
+  msl::ball_detector::NodeConfig detector;
+  msl::nav_fuser::NavFuserNodeParams nav;
+  msl::trajectory_estimator::EstimatorParams estimator;
+  msl::trajectory_estimator::EstimatorNodeParams estimator_node;
+  msl::params::ParameterSet detector_set("ball_detector"), nav_set("nav_fuser"),
+      estimator_set("trajectory_estimator");
+  msl::ball_detector::declare_parameters(detector_set, &detector);
+  msl::nav_fuser::declare_parameters(nav_set, &nav);
+  msl::trajectory_estimator::declare_estimator_params(estimator_set, &estimator, &estimator_node);
+  try {
+    for (msl::params::ParameterSet* set : {&detector_set, &nav_set, &estimator_set})
+      set->load_file((fs::path(config_dir) / (set->component() + ".yaml")).string());
+    for (const std::string& o : overrides) {
+      const auto dot = o.find('.');
+      const std::string component = o.substr(0, dot);
+      msl::params::ParameterSet* set = component == "ball_detector"          ? &detector_set
+                                       : component == "nav_fuser"            ? &nav_set
+                                       : component == "trajectory_estimator" ? &estimator_set
+                                                                             : nullptr;
+      if (!set || dot == std::string::npos) {
+        std::fprintf(stderr,
+                     "msl-eval: --set '%s': expected ball_detector.KEY=V, nav_fuser.KEY=V or "
+                     "trajectory_estimator.KEY=V\n",
+                     o.c_str());
+        return 2;
+      }
+      set->apply_override(o.substr(dot + 1));
+    }
+  } catch (const msl::params::ParameterError& e) {
+    std::fprintf(stderr, "msl-eval: %s\n", e.what());
+    return 2;
+  }
+  msl::nav_fuser::finalize(&nav);
+  msl::trajectory_estimator::finish_estimator_params(estimator_node, &estimator);
+
+  msl::evaluation::OfflineConfig config;
+  config.detector = detector.detector;
+  config.estimator = estimator;
+  try {
+    if (!nav.scenario_path.empty())
+      msl::nav_fuser::apply_scenario(msl::scene::load_scenario(nav.scenario_path), &nav.core);
+    config.nav = nav.core;
+    msl::evaluation::apply_dataset(msl::evaluation::load_dataset_info(dataset), &config.nav);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "msl-eval: %s\n", e.what());
+    return 1;
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  msl::evaluation::RunResult run;
+  try {
+    run = msl::evaluation::run_dataset(dataset, config);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "msl-eval: %s\n", e.what());
+    return 1;
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const msl::evaluation::Metrics metrics = msl::evaluation::compute_metrics(run, match_radius_m);
+
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  {
+    std::ofstream csv(fs::path(out_dir) / "tracks.csv");
+    msl::evaluation::write_tracks_csv(csv, run);
+    if (!csv) {
+      std::fprintf(stderr, "msl-eval: cannot write %s/tracks.csv\n", out_dir.c_str());
+      return 1;
+    }
+  }
+  msl::evaluation::ReportOptions report;
+  report.field_length_m = estimator.tracker.field_length_m;
+  report.field_width_m = estimator.tracker.field_width_m;
+  if (!write_file(fs::path(out_dir) / "metrics.json", msl::evaluation::metrics_json(metrics, run)) ||
+      !write_file(fs::path(out_dir) / "report.html", msl::evaluation::html_report(run, metrics, report))) {
+    std::fprintf(stderr, "msl-eval: cannot write into %s\n", out_dir.c_str());
+    return 1;
+  }
+
+  const double data_s = run.frames.size() > 1
+                            ? msl::to_seconds(run.frames.back().stamp - run.frames.front().stamp) +
+                                  1.0 / run.info.camera_rate_hz
+                            : 0.0;
+  if (!quiet) {
+    std::printf(
+        "msl-eval: %zu frames (%.2f s of data) in %.2f s (%.1fx real time); %zu tracks confirmed, %zu "
+        "false\n",
+        run.frames.size(), data_s, wall_s, wall_s > 0 ? data_s / wall_s : 0.0,
+        metrics.confirmed_tracks.size(), metrics.false_tracks.size());
+    if (metrics.has_truth)
+      std::printf("msl-eval: %llu /ball/tracks frames\n%s",
+                  static_cast<unsigned long long>(metrics.detection.frames_processed), metrics.table.c_str());
+    else
+      std::printf("msl-eval: no ground truth (ball0/data.csv): flight metrics skipped\n");
+    std::printf("msl-eval: wrote %s/{tracks.csv,metrics.json,report.html}\n", out_dir.c_str());
+  }
+  return 0;
+}

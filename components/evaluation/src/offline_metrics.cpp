@@ -1,0 +1,296 @@
+#include "msl/evaluation/offline_metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "msl/trajectory_estimator/chi_square.hpp"
+
+namespace msl::evaluation {
+
+namespace te = trajectory_estimator;
+
+namespace {
+
+bool confirmed(const te::TrackOutput& t) {
+  return t.phase == te::TrackPhase::kMl || t.phase == te::TrackPhase::kEkf;
+}
+
+double quantile_sorted(const std::vector<double>& v, double q) {
+  if (v.empty()) return 0.0;
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t j = std::min(i + 1, v.size() - 1);
+  return v[i] + (pos - static_cast<double>(i)) * (v[j] - v[i]);
+}
+
+// JSON numbers: finite with enough digits, else null.
+std::string num(double v, int digits = 6) {
+  if (!std::isfinite(v)) return "null";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+std::string num(const std::optional<double>& v) { return v ? num(*v) : "null"; }
+
+std::string quoted(const std::string& s) {
+  std::string o = "\"";
+  for (const char c : s) {
+    switch (c) {
+      case '"':
+        o += "\\\"";
+        break;
+      case '\\':
+        o += "\\\\";
+        break;
+      case '\n':
+        o += "\\n";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char b[8];
+          std::snprintf(b, sizeof b, "\\u%04x", c);
+          o += b;
+        } else {
+          o += c;
+        }
+    }
+  }
+  return o + "\"";
+}
+
+std::string nis_json(const NisStats& s) {
+  std::ostringstream o;
+  o << "{\"count\": " << s.count << ", \"mean\": " << num(s.mean) << ", \"median\": " << num(s.median)
+    << ", \"p95\": " << num(s.p95) << ", \"fraction_inside_95\": " << num(s.fraction_inside)
+    << ", \"bounds\": [" << num(s.lower) << ", " << num(s.upper) << "]}";
+  return o.str();
+}
+
+}  // namespace
+
+NisStats nis_stats(std::vector<double> values, double dof) {
+  NisStats s;
+  s.lower = te::chi_square_quantile(0.025, dof);
+  s.upper = te::chi_square_quantile(0.975, dof);
+  s.count = values.size();
+  if (values.empty()) return s;
+  std::sort(values.begin(), values.end());
+  double sum = 0.0;
+  std::size_t inside = 0;
+  for (const double v : values) {
+    sum += v;
+    if (v >= s.lower && v <= s.upper) ++inside;
+  }
+  s.mean = sum / static_cast<double>(values.size());
+  s.median = quantile_sorted(values, 0.5);
+  s.p95 = quantile_sorted(values, 0.95);
+  s.fraction_inside = static_cast<double>(inside) / static_cast<double>(values.size());
+  return s;
+}
+
+Metrics compute_metrics(const RunResult& run, double match_radius_m) {
+  Metrics m;
+  m.match_radius_m = match_radius_m;
+  m.has_truth = !run.ball_truth.empty();
+  FlightEvaluator evaluator(match_radius_m, run.ball_radius_m);
+  std::size_t next_truth = 0;
+  const auto add_truth_through = [&](TimeNs stamp) {
+    while (next_truth < run.ball_truth.size() && run.ball_truth[next_truth].stamp <= stamp) {
+      const BallTruth& b = run.ball_truth[next_truth++];
+      evaluator.add_truth({b.stamp, b.position, b.velocity, ball_in_flight(b, run.ball_radius_m)});
+    }
+    // One sample beyond the frame, so the evaluator can interpolate at its stamp.
+    if (next_truth < run.ball_truth.size()) {
+      const BallTruth& b = run.ball_truth[next_truth++];
+      evaluator.add_truth({b.stamp, b.position, b.velocity, ball_in_flight(b, run.ball_radius_m)});
+    }
+  };
+
+  DetectionStats& d = m.detection;
+  d.frames_unreadable = run.frames_unreadable;
+  std::map<std::uint32_t, TrackSummary> tracks;
+  // Per processed frame: stamp, for the detection-relative timing of flights.
+  std::vector<std::pair<TimeNs, bool>> processed_frames;  // (stamp, ball detected)
+  for (const FrameRecord& f : run.frames) {
+    ++d.frames;
+    d.candidates += f.candidates.size();
+    if (!f.candidates.empty()) ++d.frames_with_candidates;
+    const bool detected = std::any_of(f.candidates.begin(), f.candidates.end(),
+                                      [](const CandidateRecord& c) { return c.ball; });
+    if (m.has_truth) {
+      for (const auto& c : f.candidates)
+        if (!c.ball) ++d.other_candidates;
+      if (f.true_ball_px) {
+        ++d.ball_visible_frames;
+        if (detected) ++d.ball_detected_frames;
+      }
+    }
+    if (!f.processed) continue;
+    ++d.frames_processed;
+    processed_frames.emplace_back(f.stamp, detected);
+    add_truth_through(f.stamp);
+    std::vector<TrackSample> samples;
+    const auto truth = m.has_truth ? interpolate_truth(run.ball_truth, f.stamp) : std::nullopt;
+    for (const te::TrackOutput& t : f.tracks) {
+      TrackSample s;
+      s.id = t.id;
+      s.confirmed = confirmed(t);
+      s.position = t.estimate.state.head<3>();
+      s.has_impact = t.impact.has_value();
+      if (t.impact) s.impact = t.impact->point;
+      samples.push_back(s);
+      if (!s.confirmed) continue;
+      TrackSummary& ts = tracks[t.id];
+      if (ts.confirmed_updates == 0) {
+        ts.id = t.id;
+        ts.first_confirmed = f.stamp;
+      }
+      ++ts.confirmed_updates;
+      ts.last_update = f.stamp;
+      if (truth && (s.position - truth->position).norm() < match_radius_m) ++ts.near_ball;
+    }
+    evaluator.add_frame(f.stamp, samples);
+  }
+  add_truth_through(std::numeric_limits<TimeNs>::max());
+
+  for (const FlightResult& r : evaluator.results(true)) {
+    FlightMetrics fm;
+    fm.result = r;
+    int n = 0;
+    for (const auto& [stamp, detected] : processed_frames) {
+      if (stamp < r.kick) continue;
+      ++n;
+      if (r.landing != 0 && stamp > r.landing) break;
+      if (detected) {
+        fm.first_detection_frame = n;
+        break;
+      }
+    }
+    if (r.track_id && fm.first_detection_frame > 0)
+      fm.frames_from_detection = r.frames_to_confirm - fm.first_detection_frame + 1;
+    m.flights.push_back(fm);
+  }
+  for (auto& [id, ts] : tracks) {
+    const bool followed_flight = std::any_of(m.flights.begin(), m.flights.end(), [&](const FlightMetrics& f) {
+      return f.result.track_id && *f.result.track_id == id;
+    });
+    ts.ball = followed_flight || (m.has_truth && 2 * ts.near_ball > ts.confirmed_updates);
+    if (m.has_truth && !ts.ball) m.false_tracks.push_back(id);
+    m.confirmed_tracks.push_back(ts);
+  }
+
+  std::vector<double> all, ball;
+  for (const FrameRecord& f : run.frames) {
+    for (const te::TrackOutput& t : f.tracks) {
+      if (t.phase != te::TrackPhase::kEkf || !t.updated || !(t.nis > 0.0)) continue;
+      all.push_back(t.nis);
+      if (tracks.count(t.id) && tracks[t.id].ball) ball.push_back(t.nis);
+    }
+  }
+  m.nis_all = nis_stats(all);
+  m.nis_ball = nis_stats(ball);
+  m.table = evaluator.report(true);
+  return m;
+}
+
+void write_tracks_csv(std::ostream& out, const RunResult& run) {
+  out << "#timestamp [ns],track_id,phase,measurements,p_x [m],p_y [m],p_z [m],v_x [m s^-1],v_y [m s^-1],"
+         "v_z [m s^-1],impact_timestamp [ns],impact_x [m],impact_y [m],impact_sigma_x [m],impact_sigma_y [m],"
+         "nis,confidence,segment,motion\n";
+  char b[512];
+  for (const FrameRecord& f : run.frames) {
+    for (const te::TrackOutput& t : f.tracks) {
+      const auto& x = t.estimate.state;
+      std::snprintf(b, sizeof b, "%lld,%u,%s,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,",
+                    static_cast<long long>(f.stamp), t.id, phase_name(t.phase), t.measurements, x[0], x[1],
+                    x[2], x[3], x[4], x[5]);
+      out << b;
+      if (t.impact) {
+        std::snprintf(b, sizeof b, "%lld,%.6f,%.6f,%.6f,%.6f,", static_cast<long long>(t.impact->stamp),
+                      t.impact->point.x(), t.impact->point.y(),
+                      std::sqrt(std::max(0.0, t.impact->covariance(0, 0))),
+                      std::sqrt(std::max(0.0, t.impact->covariance(1, 1))));
+        out << b;
+      } else {
+        out << ",,,,,";
+      }
+      std::snprintf(b, sizeof b, "%.4f,%.4f,%d,%s\n", t.nis, t.confidence, t.segment,
+                    te::to_string(t.motion));
+      out << b;
+    }
+  }
+}
+
+std::string metrics_json(const Metrics& m, const RunResult& run) {
+  std::ostringstream o;
+  const TimeNs t0 = run.frames.empty() ? 0 : run.frames.front().stamp;
+  o << "{\n  \"dataset\": " << quoted(run.info.root) << ",\n  \"name\": " << quoted(run.info.name)
+    << ",\n  \"has_truth\": " << (m.has_truth ? "true" : "false")
+    << ",\n  \"match_radius_m\": " << num(m.match_radius_m) << ",\n  \"flights\": [";
+  for (std::size_t i = 0; i < m.flights.size(); ++i) {
+    const FlightMetrics& f = m.flights[i];
+    const FlightResult& r = f.result;
+    o << (i ? ",\n" : "\n") << "    {\"kick_s\": " << num(to_seconds(r.kick - t0))
+      << ", \"landed\": " << (r.landing != 0 ? "true" : "false")
+      << ", \"landing_s\": " << (r.landing != 0 ? num(to_seconds(r.landing - t0)) : "null")
+      << ", \"true_landing_m\": "
+      << (r.landing != 0 ? "[" + num(r.true_landing.x()) + ", " + num(r.true_landing.y()) + "]" : "null")
+      << ",\n     \"track_found\": " << (r.track_id ? "true" : "false")
+      << ", \"track_id\": " << (r.track_id ? std::to_string(*r.track_id) : "null")
+      << ", \"frames_to_track\": " << (r.track_id ? std::to_string(r.frames_to_confirm) : "null")
+      << ", \"first_detection_frame\": "
+      << (f.first_detection_frame > 0 ? std::to_string(f.first_detection_frame) : "null")
+      << ", \"frames_from_first_detection\": "
+      << (f.frames_from_detection >= 0 ? std::to_string(f.frames_from_detection) : "null")
+      << ",\n     \"landing_error_m\": {\"at_10_frames\": " << num(r.error_at_10_frames)
+      << ", \"at_20_frames\": " << num(r.error_at_20_frames)
+      << ", \"last_frame\": " << num(r.error_last_frame) << "},\n     \"false_tracks\": [";
+    for (std::size_t k = 0; k < r.false_tracks.size(); ++k) o << (k ? ", " : "") << r.false_tracks[k];
+    o << "],\n     \"error_by_frame\": [";
+    for (std::size_t k = 0; k < r.error_by_frame.size(); ++k)
+      o << (k ? ", " : "") << "[" << r.error_by_frame[k].first << ", " << num(r.error_by_frame[k].second, 5)
+        << "]";
+    o << "]}";
+  }
+  o << (m.flights.empty() ? "],\n" : "\n  ],\n");
+  o << "  \"false_tracks\": [";
+  for (std::size_t k = 0; k < m.false_tracks.size(); ++k) o << (k ? ", " : "") << m.false_tracks[k];
+  o << "],\n  \"confirmed_tracks\": [";
+  for (std::size_t k = 0; k < m.confirmed_tracks.size(); ++k) {
+    const TrackSummary& t = m.confirmed_tracks[k];
+    o << (k ? ", " : "") << "{\"id\": " << t.id
+      << ", \"first_confirmed_s\": " << num(to_seconds(t.first_confirmed - t0))
+      << ", \"confirmed_updates\": " << t.confirmed_updates << ", \"ball\": " << (t.ball ? "true" : "false")
+      << "}";
+  }
+  const DetectionStats& d = m.detection;
+  o << "],\n  \"detection\": {\"frames\": " << d.frames << ", \"frames_processed\": " << d.frames_processed
+    << ", \"frames_unreadable\": " << d.frames_unreadable
+    << ", \"frames_with_candidates\": " << d.frames_with_candidates << ", \"candidates\": " << d.candidates
+    << ", \"ball_visible_frames\": " << d.ball_visible_frames
+    << ", \"ball_detected_frames\": " << d.ball_detected_frames
+    << ", \"other_candidates\": " << d.other_candidates << "},\n";
+  o << "  \"nis\": {\"all\": " << nis_json(m.nis_all) << ",\n          \"ball\": " << nis_json(m.nis_ball)
+    << "},\n";
+  const te::ManagerCounters& c = run.estimator;
+  o << "  \"estimator\": {\"frames_processed\": " << c.frames_processed
+    << ", \"frames_dropped_no_pose\": " << c.frames_dropped_no_pose
+    << ", \"tracks_created\": " << c.tracks_created << ", \"tracks_confirmed\": " << c.tracks_confirmed
+    << ", \"tracks_rejected_outside_field\": " << c.tracks_rejected_outside_field
+    << ", \"tracks_rejected_static\": " << c.tracks_rejected_static
+    << ", \"tracks_rejected_moves_with_camera\": " << c.tracks_rejected_moves_with_camera
+    << ", \"tracks_rejected_not_ballistic\": " << c.tracks_rejected_not_ballistic
+    << ", \"ml_fits\": " << c.ml_fits << ", \"ekf_updates\": " << c.ekf_updates
+    << ", \"ekf_gated\": " << c.ekf_gated << "},\n";
+  const nav_fuser::NavDiagnostics& n = run.nav;
+  o << "  \"nav_fuser\": {\"imu_fused\": " << n.imu_fused << ", \"joints_fused\": " << n.joints_fused
+    << ", \"wheel_gated\": " << n.wheel_gated << ", \"rejected_out_of_order\": " << n.rejected_out_of_order
+    << "}\n}\n";
+  return o.str();
+}
+
+}  // namespace msl::evaluation

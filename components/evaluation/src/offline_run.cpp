@@ -1,0 +1,287 @@
+#include "msl/evaluation/offline_run.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "msl/nav_fuser/nav_fuser.hpp"
+#include "msl/robot_sim/dataset.hpp"
+
+namespace msl::evaluation {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// EuRoC YAML files may start with "%YAML:1.0", which yaml-cpp rejects.
+std::optional<YAML::Node> load_euroc_yaml(const fs::path& path, bool required) {
+  std::ifstream in(path);
+  if (!in) {
+    if (required) throw DatasetError(path.string() + ": cannot open");
+    return std::nullopt;
+  }
+  std::stringstream ss;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.rfind("%YAML", 0) == 0) continue;
+    ss << line << "\n";
+  }
+  try {
+    return YAML::Load(ss.str());
+  } catch (const YAML::Exception& e) {
+    throw DatasetError(path.string() + ":" + std::to_string(e.mark.line + 2) + ": " + e.msg);
+  }
+}
+
+template <typename T>
+std::optional<T> get(const YAML::Node& y, const char* key, const fs::path& file) {
+  if (!y[key]) return std::nullopt;
+  try {
+    return y[key].as<T>();
+  } catch (const YAML::Exception& e) {
+    throw DatasetError(file.string() + ":" + std::to_string(y[key].Mark().line + 1) + ": key '" + key +
+                       "': " + e.msg);
+  }
+}
+
+}  // namespace
+
+geometry::PinholeCamera pinhole_camera(const camera_driver::CameraCalibration& c) {
+  std::vector<double> d = c.distortion;
+  d.resize(5, 0.0);
+  return geometry::PinholeCamera(geometry::CameraIntrinsics{c.fx, c.fy, c.cx, c.cy, c.width, c.height},
+                                 geometry::RadTanDistortion{d[0], d[1], d[2], d[3], d[4]});
+}
+
+DatasetInfo load_dataset_info(const std::string& root) {
+  DatasetInfo info;
+  info.root = root;
+  info.name = fs::path(root).lexically_normal().filename().string();
+  if (info.name.empty()) info.name = fs::path(root).lexically_normal().parent_path().filename().string();
+  const fs::path dir(root);
+  const fs::path cam_yaml = dir / "cam0/sensor.yaml";
+  try {
+    info.camera = camera_driver::load_euroc_camera_yaml(cam_yaml.string());
+  } catch (const std::exception& e) {
+    throw DatasetError(e.what());
+  }
+  const YAML::Node cam = *load_euroc_yaml(cam_yaml, true);
+  if (auto r = get<double>(cam, "rate_hz", cam_yaml)) info.camera_rate_hz = *r;
+  if (cam["T_BS"]) {
+    const auto data = get<std::vector<double>>(cam["T_BS"], "data", cam_yaml);
+    if (!data || data->size() != 16) throw DatasetError(cam_yaml.string() + ": T_BS.data needs 16 numbers");
+    std::array<double, 16> m{};
+    std::copy(data->begin(), data->end(), m.begin());
+    info.T_kicker_camera = m;
+  }
+  const fs::path joints_yaml = dir / "joints0/sensor.yaml";
+  if (auto j = load_euroc_yaml(joints_yaml, false)) {
+    info.wheel_radius_m = get<double>(*j, "wheel_radius", joints_yaml);
+    info.wheel_separation_m = get<double>(*j, "wheel_separation", joints_yaml);
+    info.encoder_ticks_per_rev = get<std::uint32_t>(*j, "encoder_ticks_per_rev", joints_yaml);
+  }
+  const fs::path imu_yaml = dir / "imu0/sensor.yaml";
+  if (auto i = load_euroc_yaml(imu_yaml, false)) {
+    info.gyro_noise_density = get<double>(*i, "gyroscope_noise_density", imu_yaml);
+    info.gyro_random_walk = get<double>(*i, "gyroscope_random_walk", imu_yaml);
+  }
+  const fs::path robot_yaml = dir / "robot.yaml";
+  if (auto r = load_euroc_yaml(robot_yaml, false)) {
+    const auto x = get<double>(*r, "x", robot_yaml), y = get<double>(*r, "y", robot_yaml),
+               theta = get<double>(*r, "theta", robot_yaml);
+    if (x && y && theta) info.initial_pose = geometry::PlanarPose{*x, *y, *theta};
+    if (auto n = get<std::string>(*r, "scenario", robot_yaml)) info.name = *n;
+  }
+  return info;
+}
+
+void apply_dataset(const DatasetInfo& info, nav_fuser::NavFuserParams* p) {
+  if (info.initial_pose) {
+    p->initial.x_m = info.initial_pose->x_m;
+    p->initial.y_m = info.initial_pose->y_m;
+    p->initial.theta_rad = info.initial_pose->theta_rad;
+  }
+  if (info.wheel_radius_m) p->wheels.radius_m = *info.wheel_radius_m;
+  if (info.wheel_separation_m) p->wheels.separation_m = *info.wheel_separation_m;
+  if (info.encoder_ticks_per_rev) p->wheels.encoder_ticks_per_rev = *info.encoder_ticks_per_rev;
+  if (info.gyro_noise_density && *info.gyro_noise_density > 0)
+    p->gyro.noise_density = *info.gyro_noise_density;
+  if (info.gyro_random_walk) p->gyro.bias_random_walk = *info.gyro_random_walk;
+  if (info.T_kicker_camera) p->camera.T_kicker_camera = *info.T_kicker_camera;
+}
+
+std::vector<BallTruth> load_ball_truth(const std::string& path) {
+  std::vector<BallTruth> out;
+  try {
+    for (const auto& r : robot_sim::read_numeric_csv(path, 7)) {
+      BallTruth s;
+      s.stamp = static_cast<TimeNs>(r[0]);
+      s.position = {r[1], r[2], r[3]};
+      s.velocity = {r[4], r[5], r[6]};
+      if (out.empty() || s.stamp > out.back().stamp) out.push_back(s);
+    }
+  } catch (const robot_sim::DatasetError& e) {
+    throw DatasetError(e.what());
+  }
+  return out;
+}
+
+std::vector<RobotTruth> load_robot_truth(const std::string& path) {
+  std::vector<RobotTruth> out;
+  try {
+    for (const auto& r : robot_sim::read_numeric_csv(path, 4)) {
+      RobotTruth s;
+      s.stamp = static_cast<TimeNs>(r[0]);
+      s.pose = geometry::PlanarPose{r[1], r[2], r[3]};
+      if (out.empty() || s.stamp > out.back().stamp) out.push_back(s);
+    }
+  } catch (const robot_sim::DatasetError& e) {
+    throw DatasetError(e.what());
+  }
+  return out;
+}
+
+bool ball_in_flight(const BallTruth& s, double ball_radius_m) {
+  const bool on_floor = s.position.z() <= ball_radius_m + 1e-3;
+  return !(on_floor && std::abs(s.velocity.z()) < 1e-3);
+}
+
+std::optional<BallTruth> interpolate_truth(const std::vector<BallTruth>& truth, TimeNs t) {
+  auto it = std::lower_bound(truth.begin(), truth.end(), t,
+                             [](const BallTruth& s, TimeNs v) { return s.stamp < v; });
+  if (it == truth.end()) return std::nullopt;
+  if (it->stamp == t) return *it;
+  if (it == truth.begin()) return std::nullopt;
+  const BallTruth& a = *(it - 1);
+  const BallTruth& b = *it;
+  const double s = static_cast<double>(t - a.stamp) / static_cast<double>(b.stamp - a.stamp);
+  BallTruth out;
+  out.stamp = t;
+  out.position = a.position + s * (b.position - a.position);
+  out.velocity = a.velocity + s * (b.velocity - a.velocity);
+  return out;
+}
+
+const char* phase_name(trajectory_estimator::TrackPhase phase) {
+  switch (phase) {
+    case trajectory_estimator::TrackPhase::kTentative:
+      return "tentative";
+    case trajectory_estimator::TrackPhase::kMl:
+      return "ml";
+    case trajectory_estimator::TrackPhase::kEkf:
+      return "ekf";
+    case trajectory_estimator::TrackPhase::kLost:
+      break;
+  }
+  return "lost";
+}
+
+RunResult run_dataset(const std::string& root, const OfflineConfig& config) {
+  RunResult run;
+  run.info = load_dataset_info(root);
+  run.ball_radius_m = config.estimator.physics.ball_radius_m;
+  const fs::path dir(root);
+  if (fs::exists(dir / "ball0/data.csv")) run.ball_truth = load_ball_truth((dir / "ball0/data.csv").string());
+  if (fs::exists(dir / "robot0/data.csv"))
+    run.robot_truth = load_robot_truth((dir / "robot0/data.csv").string());
+
+  robot_sim::RobotDataset sensors;
+  try {
+    sensors = robot_sim::load_robot_dataset(root);
+  } catch (const robot_sim::DatasetError& e) {
+    throw DatasetError(e.what());
+  }
+  run.imu_samples = sensors.imu.size();
+  run.joint_samples = sensors.joints.size();
+
+  std::unique_ptr<camera_driver::FrameSource> source;
+  try {
+    source = camera_driver::make_dataset_source(root);
+  } catch (const std::exception& e) {
+    throw DatasetError(e.what());
+  }
+
+  const geometry::PinholeCamera camera = pinhole_camera(run.info.camera);
+  ball_detector::BallDetector detector(config.detector);
+  nav_fuser::NavFuser fuser(config.nav);
+  trajectory_estimator::TrackManager manager(config.estimator);
+  std::vector<nav_fuser::NavOutput> nav_out;
+  std::size_t next_joint = 0, next_imu = 0;
+
+  // Feeds sensor samples in stamp order until the camera history covers `stamp` (or the data ends).
+  const auto feed_until = [&](TimeNs stamp) {
+    for (;;) {
+      const auto newest = fuser.camera_history().newest_stamp();
+      if (newest && *newest >= stamp) return;
+      const bool joints_left = next_joint < sensors.joints.size();
+      const bool imu_left = next_imu < sensors.imu.size();
+      nav_out.clear();
+      if (!joints_left && !imu_left) {
+        fuser.flush(&nav_out);
+        return;
+      }
+      if (joints_left && (!imu_left || sensors.joints[next_joint].t <= sensors.imu[next_imu].t)) {
+        const auto& j = sensors.joints[next_joint++];
+        fuser.add_joints(nav_fuser::JointSample{j.t, j.left_wheel_rad, j.right_wheel_rad, j.kicker_rad});
+      } else {
+        const auto& i = sensors.imu[next_imu++];
+        nav_fuser::ImuSample s;
+        s.stamp = i.t;
+        s.gyro_radps = i.gyro_radps;
+        s.accel_mps2 = i.accel_mps2;
+        fuser.add_imu(s);
+      }
+      fuser.process(&nav_out);
+    }
+  };
+
+  for (;;) {
+    camera_driver::Frame frame;
+    const camera_driver::ReadResult r = source->read(0, &frame);
+    if (r.status == camera_driver::ReadStatus::kEnd) break;
+    if (r.status != camera_driver::ReadStatus::kFrame) {
+      ++run.frames_unreadable;
+      if (r.status == camera_driver::ReadStatus::kDisconnected) break;
+      continue;
+    }
+    FrameRecord rec;
+    rec.stamp = frame.stamp;
+    const ball_detector::DetectionResult det = detector.detect(frame.bgr);
+    std::vector<trajectory_estimator::BallCandidate> candidates;
+    candidates.reserve(det.candidates.size());
+    for (const auto& c : det.candidates) {
+      candidates.push_back({c.u, c.v, c.radius, c.centre_sigma, c.radius_sigma, c.score});
+      rec.candidates.push_back({c.u, c.v, c.radius, c.score, false});
+    }
+    feed_until(frame.stamp);
+    const auto pose = fuser.camera_history().lookup(frame.stamp);
+    if (pose) rec.camera_position = pose->translation;
+    if (pose && !run.ball_truth.empty()) {
+      if (const auto b = interpolate_truth(run.ball_truth, frame.stamp)) {
+        const Eigen::Vector3d pc = pose->inverse().transform(b->position);
+        if (const auto px = camera.project(pc, 0.05)) {
+          const double radius_px = camera.intrinsics().fx_px * run.ball_radius_m / pc.z();
+          if (camera.in_image(*px, -radius_px)) {
+            rec.true_ball_px = *px;
+            const double gate = std::max(config.ball_match_px, 0.5 * radius_px);
+            for (auto& c : rec.candidates) c.ball = (Eigen::Vector2d(c.u_px, c.v_px) - *px).norm() <= gate;
+          }
+        }
+      }
+    }
+    const trajectory_estimator::FrameOutput out =
+        manager.process_frame(frame.stamp, fuser.camera_history(), camera, candidates);
+    rec.processed = out.processed;
+    rec.tracks = out.tracks;
+    run.frames.push_back(std::move(rec));
+  }
+  run.estimator = manager.counters();
+  run.nav = fuser.diagnostics();
+  return run;
+}
+
+}  // namespace msl::evaluation

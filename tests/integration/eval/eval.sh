@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# msl-eval on scenarios written as datasets.
+#   eval.sh BIN SOURCE_DIR offline          keeper_lob + distractors: track found, landing error, no false
+#                                          tracks; report.html loads in headless Chromium without errors
+#   eval.sh BIN SOURCE_DIR live DOMAIN_ID  keeper_lob offline vs the live sim deployment (msl_sim_report):
+#                                          same track found, landing errors within 5 cm
+# Exit 77 (ctest SKIP) when chromium is not installed (scripts/setup.sh installs it).
+source "$(dirname "$0")/../lib.sh"
+BIN=$1
+SRC=$2
+MODE=$3
+DOMAIN=${4:-77}
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+
+# Table row of flight 1 (FlightEvaluator::report); columns counted from the end because the landing cell
+# "(x, y)" has a variable number of spaces.
+flight_row() { grep -E '^(\[sim_report\] +)?[ ]+1 +[0-9.]+ +' "$1" | head -1 | sed -E 's/^\[sim_report\] +//'; }
+col() { awk -v c="$2" '{ if (c == "track") print $3; else if (c == "frames") print $4;
+                         else if (c == "e10") print $(NF-3); else if (c == "e20") print $(NF-2);
+                         else if (c == "elast") print $(NF-1); else if (c == "false") print $NF }' <<<"$1"; }
+json_int() { grep -oE "\"$2\": [0-9]+" "$1" | head -1 | grep -oE '[0-9]+$'; }
+lt() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a + 0 < b + 0) }'; }
+
+run_eval() {  # SCENARIO -> $TMP/SCENARIO/eval, stdout in $TMP/SCENARIO.out
+  local name=$1
+  "$BIN/msl_scene_export" "$SRC/config/scenarios/$name.yaml" "$TMP/$name" >/dev/null ||
+    fail "$name: msl_scene_export failed"
+  "$BIN/msl-eval" "$TMP/$name" --config-dir "$SRC/config" >"$TMP/$name.out" 2>&1 ||
+    { cat "$TMP/$name.out"; fail "$name: msl-eval failed"; }
+  cat "$TMP/$name.out"
+  for f in tracks.csv metrics.json report.html; do
+    [ -s "$TMP/$name/eval/$f" ] || fail "$name: $f missing or empty"
+  done
+  head -1 "$TMP/$name/eval/tracks.csv" | grep -q '^#timestamp \[ns\],track_id,phase,measurements,p_x \[m\]' ||
+    fail "$name: tracks.csv header"
+}
+
+check_flight() {  # SCENARIO: track within 10 frames of the first detection, error@last < 0.15 m, no false tracks
+  local name=$1 json="$TMP/$1/eval/metrics.json" row
+  row=$(flight_row "$TMP/$name.out")
+  [ -n "$row" ] || fail "$name: no flight row in the table"
+  [ "$(col "$row" track)" != none ] || fail "$name: no track followed the ball"
+  local from_det
+  from_det=$(json_int "$json" frames_from_first_detection)
+  [ -n "$from_det" ] && ((from_det <= 10)) || fail "$name: track $from_det frames after the first detection (> 10)"
+  lt "$(col "$row" elast)" 0.15 || fail "$name: landing error at the last frame $(col "$row" elast) m >= 0.15 m"
+  [ "$(col "$row" false)" = 0 ] || fail "$name: $(col "$row" false) false tracks during the flight"
+  grep -q '"false_tracks": \[\],' "$json" || fail "$name: false tracks over the run: $(grep -o '"false_tracks": \[[^]]*\],' "$json" | tail -1)"
+  echo "$name: track $(col "$row" track), $from_det frames from the first detection, error@last $(col "$row" elast) m"
+}
+
+check_report() {  # SCENARIO: screenshot non-empty, no console errors, the inline script ran
+  local name=$1 html="$TMP/$1/eval/report.html"
+  grep -qiE '<link|src=|@import|https?://[a-z0-9]' <(grep -v 'xmlns="http://www.w3.org/2000/svg"' "$html") &&
+    fail "$name: report.html references external resources"
+  local flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
+               --disable-component-update --disable-sync --window-size=1200,1600)
+  timeout 120 chromium "${flags[@]}" --user-data-dir="$(mktemp -d -p "$TMP")" --screenshot="$TMP/$name.png" \
+    --enable-logging=stderr --v=0 "file://$html" >"$TMP/$name.chrome.out" 2>"$TMP/$name.chrome.err" ||
+    { tail -20 "$TMP/$name.chrome.err"; fail "$name: chromium --screenshot failed"; }
+  local size
+  size=$(stat -c %s "$TMP/$name.png" 2>/dev/null || echo 0)
+  # A blank 1200x1600 page compresses to a few kB; the report's plots and tables are far more.
+  ((size > 20000)) || fail "$name: screenshot is $size bytes (blank page?)"
+  if grep -E 'CONSOLE|Uncaught' "$TMP/$name.chrome.err"; then fail "$name: console messages while loading the report"; fi
+  timeout 120 chromium "${flags[@]}" --user-data-dir="$(mktemp -d -p "$TMP")" --dump-dom "file://$html" \
+    >"$TMP/$name.dom" 2>/dev/null || fail "$name: chromium --dump-dom failed"
+  grep -qE 'id="js-status"[^>]*>js: ok, 5 plots<' "$TMP/$name.dom" ||
+    fail "$name: script sentinel: $(grep -o 'id="js-status"[^<]*' "$TMP/$name.dom")"
+  echo "$name: report.html renders ($size byte screenshot, no console errors)"
+}
+
+case "$MODE" in
+  offline)
+    command -v chromium >/dev/null || { echo "SKIP: chromium not installed (apt-get install chromium)"; exit 77; }
+    for s in keeper_lob distractors; do
+      run_eval "$s"
+      check_flight "$s"
+      check_report "$s"
+    done
+    ;;
+  live)
+    run_eval keeper_lob
+    offline=$(flight_row "$TMP/keeper_lob.out")
+    timeout 120 "$BIN/msl-launch" "$SRC/config/deployments/sim.yaml" --set SCENARIO=keeper_lob \
+      --set domain_id="$DOMAIN" --no-color >"$TMP/live.log" 2>&1 || { tail -30 "$TMP/live.log"; fail "live run failed"; }
+    live=$(flight_row "$TMP/live.log")
+    [ -n "$live" ] || { tail -30 "$TMP/live.log"; fail "no sim_report table in the live run"; }
+    echo "offline: $offline"
+    echo "live:    $live"
+    [ "$(col "$live" track)" != none ] || fail "live run found no track"
+    [ "$(col "$offline" track)" != none ] || fail "offline run found no track"
+    df=$(($(col "$live" frames) - $(col "$offline" frames)))
+    ((df >= -2 && df <= 2)) || fail "frames to track differ by $df"
+    for c in e10 e20 elast; do
+      a=$(col "$offline" $c) b=$(col "$live" $c)
+      [ "$a" != - ] && [ "$b" != - ] || fail "$c missing (offline $a, live $b)"
+      awk -v a="$a" -v b="$b" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 0.05) }' ||
+        fail "$c: offline $a m vs live $b m differ by more than 5 cm"
+    done
+    [ "$(col "$live" false)" = "$(col "$offline" false)" ] || fail "false tracks differ"
+    echo "live and offline agree"
+    ;;
+  *) fail "mode offline | live" ;;
+esac

@@ -1,0 +1,401 @@
+// Unit tests of the evaluation component: FlightEvaluator, the offline metrics, the tracks.csv / metrics.json
+// writers, the HTML report, dataset metadata loading, and one end-to-end offline run on an exported scenario.
+// Synthetic data: a ballistic flight without drag (x0 = (0, 0, 0.11) m, v0 = (-6, 0.5, 5) m/s, g = 9.81
+// m/s^2) sampled at 200 Hz, frames at 30 Hz; no random numbers except the scene's own seed (scenario file).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "msl/evaluation/flight_evaluator.hpp"
+#include "msl/evaluation/html_report.hpp"
+#include "msl/evaluation/offline_metrics.hpp"
+#include "msl/evaluation/offline_run.hpp"
+#include "msl/scene/dataset_export.hpp"
+#include "msl/scene/scenario.hpp"
+
+namespace msl::evaluation {
+namespace {
+
+namespace fs = std::filesystem;
+namespace te = trajectory_estimator;
+
+constexpr double kG = 9.81;
+constexpr double kR = 0.11;
+const Eigen::Vector3d kP0(0.0, 0.0, kR);
+const Eigen::Vector3d kV0(-6.0, 0.5, 5.0);
+constexpr TimeNs kKick = 300'000'000;  // kick at 0.3 s
+
+// Ball at rest until the kick, then ballistic until the floor, then at rest at the landing point.
+BallTruth truth_at(TimeNs t) {
+  BallTruth b;
+  b.stamp = t;
+  const double flight_s = 2 * kV0.z() / kG;
+  const double s = to_seconds(t - kKick);
+  if (t < kKick) {
+    b.position = kP0;
+  } else if (s < flight_s) {
+    b.position = kP0 + kV0 * s + Eigen::Vector3d(0, 0, -0.5 * kG * s * s);
+    b.velocity = kV0 + Eigen::Vector3d(0, 0, -kG * s);
+  } else {
+    b.position = kP0 + kV0 * flight_s + Eigen::Vector3d(0, 0, -0.5 * kG * flight_s * flight_s);
+    b.position.z() = kR;
+  }
+  return b;
+}
+Eigen::Vector2d true_landing() {
+  const double flight_s = 2 * kV0.z() / kG;
+  return (kP0 + kV0 * flight_s).head<2>();
+}
+std::vector<BallTruth> truth_200hz(double duration_s) {
+  std::vector<BallTruth> out;
+  for (TimeNs t = 0; t <= from_seconds(duration_s); t += 5'000'000) out.push_back(truth_at(t));
+  return out;
+}
+TimeNs frame_stamp(int k) { return static_cast<TimeNs>(std::llround(k * 1e9 / 30.0)); }
+
+// A confirmed track output at a stamp: position = truth + offset, impact = true landing + impact_offset.
+te::TrackOutput track(std::uint32_t id, TimeNs stamp, const Eigen::Vector3d& offset,
+                      std::optional<Eigen::Vector2d> impact_offset, double nis = 0.0) {
+  te::TrackOutput t;
+  t.id = id;
+  t.phase = nis > 0 ? te::TrackPhase::kEkf : te::TrackPhase::kMl;
+  t.updated = true;
+  t.nis = nis;
+  t.estimate.stamp = stamp;
+  t.estimate.state.head<3>() = truth_at(stamp).position + offset;
+  t.estimate.state.tail<3>() = truth_at(stamp).velocity;
+  if (impact_offset) {
+    te::ImpactPrediction p;
+    p.stamp = kKick + from_seconds(2 * kV0.z() / kG);
+    p.point = true_landing() + *impact_offset;
+    p.covariance = Eigen::Matrix2d::Identity() * 0.01;
+    t.impact = p;
+  }
+  return t;
+}
+
+TEST(BallInFlight, RestRollingFlightAndBounce) {
+  BallTruth b;
+  b.position = {1, 2, kR};
+  EXPECT_FALSE(ball_in_flight(b, kR)) << "at rest";
+  b.velocity = {2, 0, 0};
+  EXPECT_FALSE(ball_in_flight(b, kR)) << "rolling";
+  b.velocity = {2, 0, 3};
+  EXPECT_TRUE(ball_in_flight(b, kR)) << "kicked, still at floor height";
+  b.position.z() = 0.5;
+  b.velocity.z() = 0;
+  EXPECT_TRUE(ball_in_flight(b, kR)) << "apex";
+}
+
+TEST(InterpolateTruth, LinearBetweenSamplesNoneOutside) {
+  const auto truth = truth_200hz(1.0);
+  const auto mid = interpolate_truth(truth, kKick + 2'500'000);
+  ASSERT_TRUE(mid);
+  EXPECT_NEAR(mid->position.x(), 0.5 * (truth_at(kKick).position.x() + truth_at(kKick + 5'000'000).position.x()),
+              1e-12);
+  EXPECT_TRUE(interpolate_truth(truth, 0));
+  EXPECT_FALSE(interpolate_truth(truth, -1));
+  EXPECT_FALSE(interpolate_truth(truth, from_seconds(1.0) + 1));
+}
+
+TEST(NisStats, Chi2BoundsAndSummary) {
+  // GIVEN values 1..10 WHEN summarised THEN bounds are the 3-dof 95 % interval and 9 of 10 lie inside.
+  std::vector<double> v;
+  for (int i = 1; i <= 10; ++i) v.push_back(i);
+  const NisStats s = nis_stats(v);
+  EXPECT_NEAR(s.lower, 0.2158, 1e-3);
+  EXPECT_NEAR(s.upper, 9.3484, 1e-3);
+  EXPECT_EQ(s.count, 10u);
+  EXPECT_DOUBLE_EQ(s.mean, 5.5);
+  EXPECT_DOUBLE_EQ(s.median, 5.5);
+  EXPECT_DOUBLE_EQ(s.fraction_inside, 0.9);
+  EXPECT_EQ(nis_stats({}).count, 0u);
+}
+
+TEST(FlightEvaluator, ErrorsByFrameAndConfirmStamp) {
+  // GIVEN a flight and a track confirmed at the 8th frame after the kick whose impact error shrinks by 1 cm
+  // per frame from 0.3 m.
+  FlightEvaluator ev(1.0, kR);
+  const auto truth = truth_200hz(2.0);
+  std::size_t next = 0;
+  int frames_after_kick = 0;
+  TimeNs confirmed = 0;
+  for (int k = 0; k < 60; ++k) {
+    const TimeNs stamp = frame_stamp(k);
+    while (next < truth.size() && truth[next].stamp <= stamp + 5'000'000) {
+      const BallTruth& b = truth[next++];
+      ev.add_truth({b.stamp, b.position, b.velocity, ball_in_flight(b, kR)});
+    }
+    std::vector<TrackSample> tracks;
+    if (stamp >= kKick) ++frames_after_kick;
+    if (frames_after_kick >= 8) {
+      if (!confirmed) confirmed = stamp;
+      TrackSample s;
+      s.id = 4;
+      s.confirmed = true;
+      s.position = truth_at(stamp).position;
+      s.has_impact = true;
+      s.impact = true_landing() + Eigen::Vector2d(std::max(0.02, 0.3 - 0.01 * (frames_after_kick - 8)), 0);
+      tracks.push_back(s);
+    }
+    ev.add_frame(stamp, tracks);
+  }
+  // WHEN the flight has landed THEN the errors are those of frames 10, 20 and the last before impact.
+  const auto results = ev.results();
+  ASSERT_EQ(results.size(), 1u);
+  const FlightResult& r = results[0];
+  ASSERT_TRUE(r.track_id);
+  EXPECT_EQ(*r.track_id, 4u);
+  EXPECT_EQ(r.frames_to_confirm, 8);
+  EXPECT_EQ(r.confirmed_stamp, confirmed);
+  EXPECT_NEAR(*r.error_at_10_frames, 0.28, 1e-9);
+  EXPECT_NEAR(*r.error_at_20_frames, 0.18, 1e-9);
+  ASSERT_FALSE(r.error_by_frame.empty());
+  EXPECT_EQ(r.error_by_frame.front().first, 8);
+  EXPECT_NEAR(r.error_by_frame.front().second, 0.3, 1e-9);
+  EXPECT_NEAR(r.error_by_frame.back().second, *r.error_last_frame, 1e-12);
+  EXPECT_TRUE(r.false_tracks.empty());
+  EXPECT_NEAR((r.true_landing - true_landing()).norm(), 0.0, 0.05);
+}
+
+// A run of 60 frames: ball track 1 from the 8th frame after the kick, false track 2 (3 m away) for 10
+// frames, candidates on the ball from the 2nd frame after the kick.
+RunResult synthetic_run() {
+  RunResult run;
+  run.info.root = "synthetic<&>";
+  run.info.name = "synthetic";
+  run.ball_truth = truth_200hz(2.0);
+  int after = 0;
+  for (int k = 0; k < 60; ++k) {
+    FrameRecord f;
+    f.stamp = frame_stamp(k);
+    f.processed = true;
+    f.camera_position = Eigen::Vector3d(-9, 0, 0.7);
+    if (f.stamp >= kKick) ++after;
+    const bool flying = ball_in_flight(truth_at(f.stamp), kR);
+    if (after >= 2 && flying) {
+      f.true_ball_px = Eigen::Vector2d(320, 240);
+      f.candidates.push_back({320.5, 240.2, 6.0, 0.9, true});
+    }
+    f.candidates.push_back({100, 50, 8.0, 0.5, false});
+    if (after >= 8 && flying)
+      f.tracks.push_back(track(1, f.stamp, Eigen::Vector3d(0.05, 0, 0), Eigen::Vector2d(0.05, 0.0),
+                               after >= 11 ? 2.0 + 0.1 * after : 0.0));
+    if (k >= 20 && k < 30) f.tracks.push_back(track(2, f.stamp, Eigen::Vector3d(0, 3.0, 0), std::nullopt, 50.0));
+    run.frames.push_back(f);
+  }
+  return run;
+}
+
+TEST(OfflineMetrics, FlightsDetectionsFalseTracksAndNis) {
+  // GIVEN the synthetic run WHEN judged THEN the ball track is found 7 frames after the first detection,
+  // track 2 is a false track (during the flight and over the run) and only track 1's NIS counts as ball NIS.
+  const RunResult run = synthetic_run();
+  const Metrics m = compute_metrics(run, 1.0);
+  ASSERT_TRUE(m.has_truth);
+  ASSERT_EQ(m.flights.size(), 1u);
+  const FlightMetrics& f = m.flights[0];
+  ASSERT_TRUE(f.result.track_id);
+  EXPECT_EQ(*f.result.track_id, 1u);
+  EXPECT_EQ(f.result.frames_to_confirm, 8);
+  EXPECT_EQ(f.first_detection_frame, 2);
+  EXPECT_EQ(f.frames_from_detection, 7);
+  EXPECT_NEAR(*f.result.error_last_frame, 0.05, 0.03);
+  ASSERT_EQ(f.result.false_tracks.size(), 1u);
+  EXPECT_EQ(f.result.false_tracks[0], 2u);
+  ASSERT_EQ(m.false_tracks.size(), 1u);
+  EXPECT_EQ(m.false_tracks[0], 2u);
+  EXPECT_EQ(m.detection.frames, 60u);
+  EXPECT_EQ(m.detection.candidates, 60u + m.detection.ball_detected_frames);
+  EXPECT_EQ(m.detection.other_candidates, 60u);
+  EXPECT_EQ(m.detection.ball_visible_frames, m.detection.ball_detected_frames);
+  EXPECT_EQ(m.nis_all.count, m.nis_ball.count + 10u);
+  EXPECT_GT(m.nis_ball.count, 0u);
+  EXPECT_LT(m.nis_ball.mean, 9.35);
+  EXPECT_NE(m.table.find("flight"), std::string::npos);
+}
+
+TEST(OfflineMetrics, NoTruthNoFlightsNoFalseTracks) {
+  RunResult run = synthetic_run();
+  run.ball_truth.clear();
+  const Metrics m = compute_metrics(run);
+  EXPECT_FALSE(m.has_truth);
+  EXPECT_TRUE(m.flights.empty());
+  EXPECT_TRUE(m.false_tracks.empty());
+  EXPECT_EQ(m.confirmed_tracks.size(), 2u);
+  EXPECT_EQ(m.detection.other_candidates, 0u) << "without truth no candidate is judged";
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream s(line);
+  while (std::getline(s, cell, ',')) out.push_back(cell);
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+TEST(TracksCsv, DatasetFormatHeaderAndEmptyImpactColumns) {
+  const RunResult run = synthetic_run();
+  std::ostringstream out;
+  write_tracks_csv(out, run);
+  std::istringstream in(out.str());
+  std::string header, line;
+  std::getline(in, header);
+  // DATASET.md "Track output": these 15 columns first, in this order.
+  EXPECT_EQ(header.rfind("#timestamp [ns],track_id,phase,measurements,p_x [m],p_y [m],p_z [m],v_x [m s^-1],"
+                         "v_y [m s^-1],v_z [m s^-1],impact_timestamp [ns],impact_x [m],impact_y [m],"
+                         "impact_sigma_x [m],impact_sigma_y [m]",
+                         0),
+            0u);
+  const std::size_t columns = split(header).size();
+  int rows = 0, without_impact = 0;
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    ASSERT_EQ(cells.size(), columns) << line;
+    EXPECT_TRUE(cells[2] == "ml" || cells[2] == "ekf") << line;
+    if (cells[10].empty()) {
+      ++without_impact;
+      EXPECT_TRUE(cells[11].empty() && cells[14].empty());
+    } else {
+      EXPECT_NEAR(std::stod(cells[13]), 0.1, 1e-6) << "sigma = sqrt(0.01)";
+    }
+    ++rows;
+  }
+  EXPECT_EQ(without_impact, 10) << "track 2 predicts no impact";
+  EXPECT_GT(rows, 10);
+}
+
+TEST(MetricsJson, KeysNullsAndEscaping) {
+  RunResult run = synthetic_run();
+  run.info.root = "a\"b\\c";
+  const Metrics m = compute_metrics(run);
+  const std::string j = metrics_json(m, run);
+  for (const char* key : {"\"flights\"", "\"track_found\": true", "\"frames_to_track\": 8",
+                          "\"frames_from_first_detection\": 7", "\"landing_error_m\"", "\"at_10_frames\"",
+                          "\"last_frame\"", "\"false_tracks\": [2]", "\"detection\"", "\"nis\"",
+                          "\"bounds\": [0.215795, 9.3484]", "\"dataset\": \"a\\\"b\\\\c\""})
+    EXPECT_NE(j.find(key), std::string::npos) << key << "\n" << j;
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    if (in_string) {
+      if (j[i] == '\\') ++i;
+      else if (j[i] == '"') in_string = false;
+      continue;
+    }
+    if (j[i] == '"') in_string = true;
+    if (j[i] == '{' || j[i] == '[') ++depth;
+    if (j[i] == '}' || j[i] == ']') --depth;
+    ASSERT_GE(depth, 0);
+  }
+  EXPECT_EQ(depth, 0);
+  EXPECT_EQ(j.find("nan"), std::string::npos);
+  EXPECT_EQ(j.find("inf"), std::string::npos);
+}
+
+TEST(HtmlReport, SelfContainedWithFivePlotsAndSentinel) {
+  const RunResult run = synthetic_run();
+  const Metrics m = compute_metrics(run);
+  const std::string html = html_report(run, m);
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  std::size_t plots = 0;
+  for (std::size_t p = html.find("<svg"); p != std::string::npos; p = html.find("<svg", p + 1)) ++plots;
+  EXPECT_EQ(plots, 5u) << "top, side, landing error, timeline, NIS";
+  for (const char* external : {"<link", "src=", "@import", "https:", "url(http", "<img", "<iframe"})
+    EXPECT_EQ(html.find(external), std::string::npos) << external;
+  EXPECT_NE(html.find("id=\"js-status\""), std::string::npos);
+  EXPECT_NE(html.find("synthetic&lt;&amp;&gt;"), std::string::npos) << "the dataset path is escaped";
+  EXPECT_EQ(html.find("synthetic<&>"), std::string::npos);
+  EXPECT_NE(html.find("9.35"), std::string::npos) << "NIS upper bound drawn";
+  EXPECT_EQ(html.find("nan"), std::string::npos);
+  // Clip-path ids are unique.
+  EXPECT_EQ(html.find("id=\"plot-Top-viewc\""), html.rfind("id=\"plot-Top-viewc\""));
+}
+
+TEST(HtmlReport, EmptyRunStillRenders) {
+  RunResult run;
+  const std::string html = html_report(run, compute_metrics(run));
+  EXPECT_NE(html.find("</html>"), std::string::npos);
+  EXPECT_EQ(html.find("nan"), std::string::npos) << html.substr(html.find("nan") - 300, 400);
+  EXPECT_EQ(html.find("inf\""), std::string::npos);
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("msl_eval_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(DatasetInfo, SensorFilesOverrideFuserParams) {
+  const fs::path d = temp_dir("info");
+  fs::create_directories(d / "cam0");
+  fs::create_directories(d / "joints0");
+  fs::create_directories(d / "imu0");
+  std::ofstream(d / "cam0/sensor.yaml")
+      << "%YAML:1.0\r\nsensor_type: camera\r\nrate_hz: 25\r\nresolution: [640, 480]\r\ncamera_model: pinhole\r\n"
+         "intrinsics: [500, 501, 321, 239]\r\ndistortion_model: radial-tangential\r\n"
+         "distortion_coefficients: [-0.1, 0.02, 0.001, 0.002]\r\n"
+         "T_BS: {cols: 4, rows: 4, data: [0, 0, 1, 0.2, -1, 0, 0, 0, 0, -1, 0, 0.7, 0, 0, 0, 1]}\r\n";
+  std::ofstream(d / "joints0/sensor.yaml")
+      << "%YAML:1.0\nwheel_radius: 0.06\nwheel_separation: 0.45\nencoder_ticks_per_rev: 0\nrate_hz: 100\n";
+  std::ofstream(d / "imu0/sensor.yaml") << "gyroscope_noise_density: 2e-4\ngyroscope_random_walk: 3e-5\n";
+  std::ofstream(d / "robot.yaml") << "%YAML:1.0\nx: -10.2\ny: 0.5\ntheta: 0.25\nscenario: lob\n";
+  const DatasetInfo info = load_dataset_info(d.string());
+  EXPECT_EQ(info.name, "lob");
+  EXPECT_DOUBLE_EQ(info.camera.fy, 501);
+  EXPECT_DOUBLE_EQ(info.camera_rate_hz, 25);
+  nav_fuser::NavFuserParams p;
+  apply_dataset(info, &p);
+  EXPECT_DOUBLE_EQ(p.initial.x_m, -10.2);
+  EXPECT_DOUBLE_EQ(p.initial.theta_rad, 0.25);
+  EXPECT_DOUBLE_EQ(p.wheels.radius_m, 0.06);
+  EXPECT_DOUBLE_EQ(p.wheels.separation_m, 0.45);
+  EXPECT_EQ(p.wheels.encoder_ticks_per_rev, 0u);
+  EXPECT_DOUBLE_EQ(p.gyro.noise_density, 2e-4);
+  EXPECT_DOUBLE_EQ(p.gyro.bias_random_walk, 3e-5);
+  EXPECT_DOUBLE_EQ(p.camera.T_kicker_camera[3], 0.2);
+  EXPECT_DOUBLE_EQ(p.camera.T_kicker_camera[11], 0.7);
+  const auto cam = pinhole_camera(info.camera);
+  EXPECT_DOUBLE_EQ(cam.distortion().p2, 0.002);
+
+  // A dataset without cam0/sensor.yaml is refused with the file named.
+  fs::remove(d / "cam0/sensor.yaml");
+  try {
+    load_dataset_info(d.string());
+    FAIL() << "expected DatasetError";
+  } catch (const DatasetError& e) {
+    EXPECT_NE(std::string(e.what()).find("sensor.yaml"), std::string::npos) << e.what();
+  }
+  fs::remove_all(d);
+}
+
+// End to end on the shipped keeper_lob scenario (seed 11 in the file), exported as a dataset: the cores with
+// their in-code defaults (= config/*.yaml) find the lob and predict its landing point.
+TEST(RunDataset, KeeperLobEndToEnd) {
+  const fs::path d = temp_dir("keeper_lob");
+  const scene::SceneSimulator sim(scene::load_scenario(MSL_SOURCE_DIR "/config/scenarios/keeper_lob.yaml"));
+  scene::export_dataset(sim, d.string());
+  OfflineConfig config;
+  apply_dataset(load_dataset_info(d.string()), &config.nav);
+  const RunResult run = run_dataset(d.string(), config);
+  EXPECT_EQ(run.frames.size(), 75u);
+  EXPECT_EQ(run.estimator.frames_dropped_no_pose, 0u);
+  const Metrics m = compute_metrics(run);
+  ASSERT_EQ(m.flights.size(), 1u);
+  const FlightMetrics& f = m.flights[0];
+  ASSERT_TRUE(f.result.track_id) << m.table;
+  EXPECT_GT(f.first_detection_frame, 0);
+  EXPECT_LE(f.frames_from_detection, 10) << m.table;
+  ASSERT_TRUE(f.result.error_last_frame);
+  EXPECT_LT(*f.result.error_last_frame, 0.15) << m.table;
+  EXPECT_TRUE(m.false_tracks.empty()) << m.table;
+  fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace msl::evaluation
