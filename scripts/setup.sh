@@ -7,6 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 flavour=${1:-release}
 
+# docker/Dockerfile's build stage installs this same list (less nodejs/npm): keep them in step.
 packages=(
   cmake ninja-build g++ ccache pkg-config git
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
@@ -14,6 +15,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   procps iproute2
   cyclonedds-dev cyclonedds-tools zlib1g-dev
+  chromium
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -13,6 +13,8 @@ variables:
   # Scenario time zero, shared by the renderer and robot_sim: the launch time plus a margin in which every
   # process starts and matches, so the first kick is seen by a running pipeline.
   START_MARGIN_S: "5"
+  # One file per run; camera images are left out to keep a run at a few MB (remove the exclude to keep them).
+  RECORDING: /tmp/msl/recordings/sim-${LAUNCH_TIME_NS}.mcap
 
 processes:
   - name: robot_sim
@@ -49,9 +51,20 @@ processes:
   - name: trajectory_estimator
     executable: msl_trajectory_estimator
     config: ../trajectory_estimator.yaml
+    # The scenarios simulate air drag (Cd 0.25), as real balls have: the drag-aware model lands 5x closer.
+    params: {motion_model: drag}
     # No depends_on: nav_fuser reports healthy only once robot data flows, which is at scenario time zero;
     # the estimator must be matched before then.
     respawn: {policy: on-failure, max_retries: 3}
+
+  # Records every other topic to MCAP (ros2 bag compatible). Depends on nobody, so it catches the first messages.
+  - name: recorder
+    executable: msl_recorder
+    config: ../recorder.yaml
+    params:
+      output: "${RECORDING}"
+      exclude: [/camera/image_raw]
+    stop_timeout_s: 10          # closing the file writes its index and summary
 
   # Judges /ball/tracks against /sim/ball_truth and prints the table when the run stops.
   - name: sim_report

@@ -29,3 +29,6 @@ if(TARGET msl_cyclone_peer)
     set_tests_properties(interop.cyclone_feeds_nav_fuser PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE)
   endif()
 endif()
+
+# Offline evaluation (msl-eval) on exported scenarios, its HTML report in Chromium, and live vs offline.
+add_subdirectory(eval)

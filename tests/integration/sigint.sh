@@ -20,6 +20,13 @@ echo "exit code $rc after ${elapsed_ms} ms"
 [ "$rc" -eq 0 ] || fail "exit code $rc after SIGINT"
 ((elapsed_ms < 1000)) || fail "took ${elapsed_ms} ms to exit"
 ls /dev/shm | sort >"$work/after"
-left=$(comm -13 "$work/before" "$work/after")
-[ -z "$left" ] || fail "left in /dev/shm: $left"
+# New files that a live process still has open or mapped belong to that process (another DDS program on this
+# machine), not to the node that exited.
+left=
+for f in $(comm -13 "$work/before" "$work/after"); do
+  if ! grep -qs "/dev/shm/$f" /proc/[0-9]*/maps && ! ls -l /proc/[0-9]*/fd 2>/dev/null | grep -q "/dev/shm/$f"; then
+    left="$left $f"
+  fi
+done
+[ -z "$left" ] || fail "left in /dev/shm:$left"
 echo "PASS: SIGINT"
