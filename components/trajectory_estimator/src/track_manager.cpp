@@ -213,6 +213,7 @@ void TrackManager::predict_track(Track& t) const {
 
 double TrackManager::tentative_cost(const Track& t, const Measurement& m) const {
   if (t.recent.empty()) return kInfeasible;
+  if (t.rejected == RejectReason::kStatic && !t.segment_measurements.empty()) return static_cost(t, m);
   const Measurement& last = t.recent.back();
   const double dt = to_seconds(m.stamp - last.stamp);
   if (dt <= 0.0) return kInfeasible;
@@ -239,6 +240,27 @@ double TrackManager::tentative_cost(const Track& t, const Measurement& m) const 
       tp.tentative_max_log_range_ratio + tp.tentative_max_speed_mps * dt / std::max(0.5, last.z.x());
   const double lr = std::abs(std::log(m.z.x() / last.z.x()));
   if (!(lr <= range_allow)) return kInfeasible;
+  return (ang / gate) * (ang / gate) + (lr / range_allow) * (lr / range_allow);
+}
+
+// A track rejected as static keeps only what stays where it was judged static: once the object moves (a ball
+// at rest that is kicked), its candidates start a new track instead of being absorbed by the rejected one.
+double TrackManager::static_cost(const Track& t, const Measurement& m) const {
+  // Where it was judged static, in the world, seen from where the camera is now.
+  Eigen::Vector3d mean_point = Eigen::Vector3d::Zero();
+  for (const auto& s : t.segment_measurements) mean_point += s.point;
+  mean_point /= static_cast<double>(t.segment_measurements.size());
+  const Eigen::Vector3d expected = mean_point - m.camera_position;
+  const double expected_range = expected.norm();
+  if (!(expected_range > 1e-3)) return kInfeasible;
+  const Eigen::Vector3d b = bearing(m.z);
+  const double ang = std::atan2(expected.cross(b).norm(), expected.dot(b));
+  const double gate = params_.tracker.tentative_gate_sigma_rad;
+  // Range from the apparent radius: half the tentative allowance plus a few sigma of its relative noise.
+  const double range_allow = 0.5 * params_.tracker.tentative_max_log_range_ratio +
+                             4.0 * params_.measurement.radius_sigma_px / std::max(1.0, m.radius_px);
+  const double lr = std::abs(std::log(m.z.x() / expected_range));
+  if (ang > gate || !(lr <= range_allow)) return kInfeasible;
   return (ang / gate) * (ang / gate) + (lr / range_allow) * (lr / range_allow);
 }
 

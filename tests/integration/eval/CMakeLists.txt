@@ -8,5 +8,5 @@ if(TARGET msl-eval AND TARGET msl_scene_export)
   add_test(NAME integration.eval_live_vs_offline
            COMMAND ${eval_here}/eval.sh ${eval_bin} ${CMAKE_SOURCE_DIR} live 77)
   # Live frames are best effort: keep the CPU free of other tests meanwhile.
-  set_tests_properties(integration.eval_live_vs_offline PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+  set_tests_properties(integration.eval_live_vs_offline PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE LABELS realtime)
 endif()

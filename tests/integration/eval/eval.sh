@@ -22,11 +22,12 @@ col() { awk -v c="$2" '{ if (c == "track") print $3; else if (c == "frames") pri
 json_int() { grep -oE "\"$2\": [0-9]+" "$1" | head -1 | grep -oE '[0-9]+$'; }
 lt() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a + 0 < b + 0) }'; }
 
-run_eval() {  # SCENARIO -> $TMP/SCENARIO/eval, stdout in $TMP/SCENARIO.out
+run_eval() {  # SCENARIO [msl-eval args] -> $TMP/SCENARIO/eval, stdout in $TMP/SCENARIO.out
   local name=$1
+  shift
   "$BIN/msl_scene_export" "$SRC/config/scenarios/$name.yaml" "$TMP/$name" >/dev/null ||
     fail "$name: msl_scene_export failed"
-  "$BIN/msl-eval" "$TMP/$name" --config-dir "$SRC/config" >"$TMP/$name.out" 2>&1 ||
+  "$BIN/msl-eval" "$TMP/$name" --config-dir "$SRC/config" "$@" >"$TMP/$name.out" 2>&1 ||
     { cat "$TMP/$name.out"; fail "$name: msl-eval failed"; }
   cat "$TMP/$name.out"
   for f in tracks.csv metrics.json report.html; do
@@ -74,17 +75,19 @@ check_report() {  # SCENARIO: screenshot non-empty, no console errors, the inlin
 case "$MODE" in
   offline)
     command -v chromium >/dev/null || { echo "SKIP: chromium not installed (apt-get install chromium)"; exit 77; }
-    for s in keeper_lob distractors; do
+    # moving_lob: the ball rests before the kick (a static track) while the robot drives and turns.
+    for s in keeper_lob distractors moving_lob; do
       run_eval "$s"
       check_flight "$s"
       check_report "$s"
     done
     ;;
   live)
-    run_eval keeper_lob
+    # Same estimator settings as sim.yaml (drag-aware model).
+    run_eval keeper_lob --set trajectory_estimator.motion_model=drag
     offline=$(flight_row "$TMP/keeper_lob.out")
     timeout 120 "$BIN/msl-launch" "$SRC/config/deployments/sim.yaml" --set SCENARIO=keeper_lob \
-      --set domain_id="$DOMAIN" --no-color >"$TMP/live.log" 2>&1 || { tail -30 "$TMP/live.log"; fail "live run failed"; }
+      --set domain_id="$DOMAIN" --set RECORDING="$TMP/live.mcap" --no-color >"$TMP/live.log" 2>&1 || { tail -30 "$TMP/live.log"; fail "live run failed"; }
     live=$(flight_row "$TMP/live.log")
     [ -n "$live" ] || { tail -30 "$TMP/live.log"; fail "no sim_report table in the live run"; }
     echo "offline: $offline"

@@ -163,6 +163,7 @@ class TrackManager {
   void new_segment_from_recent(Track& t, int count);
   StateEstimate track_estimate(const Track& t, TimeNs stamp) const;
   double tentative_cost(const Track& t, const Measurement& m) const;
+  double static_cost(const Track& t, const Measurement& m) const;
 
   EstimatorParams params_;
   MlEstimator ml_flight_;
