@@ -1,5 +1,8 @@
 include(GoogleTest)
 
+# Label "realtime": tests whose processes must keep 30 fps (renderer, live pipeline, recorder at full rate).
+# scripts/test.sh runs them against the optimised build; everything else runs under ASan/UBSan.
+
 # Every unit test folder builds one gtest executable; every benchmarks folder Google Benchmark executables.
 foreach(component common geometry trajectory_estimator scene ball_detector nav_fuser camera_driver robot_sim recorder evaluation launcher)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${component}/CMakeLists.txt)

@@ -7,4 +7,4 @@ add_test(NAME container.netns_e2e COMMAND ${here}/netns_e2e.sh ${bin} 40)
 add_test(NAME container.netns_fault COMMAND ${here}/netns_fault.sh ${bin} 41)
 # 30 fps 640x480 images over UDP between 7-8 namespaces: keep the CPU free of other tests while they run.
 set_tests_properties(container.netns_e2e container.netns_fault PROPERTIES
-  RUN_SERIAL TRUE SKIP_RETURN_CODE 77 TIMEOUT 240)
+  RUN_SERIAL TRUE SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS realtime)

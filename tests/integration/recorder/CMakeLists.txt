@@ -8,10 +8,10 @@ target_link_libraries(msl_rec_test_pub PRIVATE msl_runtime)
 # The whole pipeline load for 60 s (the issue asks for 60 s; DURATION is the script's third argument).
 add_test(NAME integration.recorder_nothing_lost
          COMMAND ${rec_here}/nothing_lost.sh ${rec_bin} 90 60 ${CMAKE_SOURCE_DIR}/tests)
-set_tests_properties(integration.recorder_nothing_lost PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
+set_tests_properties(integration.recorder_nothing_lost PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE LABELS realtime)
 
 add_test(NAME integration.recorder_sigkill COMMAND ${rec_here}/sigkill.sh ${rec_bin} 91 ${CMAKE_SOURCE_DIR}/tests)
-set_tests_properties(integration.recorder_sigkill PROPERTIES TIMEOUT 120)
+set_tests_properties(integration.recorder_sigkill PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS realtime)
 
 add_test(NAME integration.recorder_write_error COMMAND ${rec_here}/write_error.sh ${rec_bin} 92)
 set_tests_properties(integration.recorder_write_error PROPERTIES TIMEOUT 60)
