@@ -33,6 +33,9 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
+# ccache: paths relative to the checkout, so another clone (CI) reuses what this one compiled.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=true
+
 case "$flavour" in
   release) dir=build/release; flags=(-DCMAKE_BUILD_TYPE=Release -DMSL_SANITIZE=OFF) ;;
   test) dir=build/test; flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMSL_SANITIZE=ON) ;;
