@@ -20,10 +20,29 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 
-dds::DomainParticipantQos participant_qos(const NodeOptions& o) {
+template <class EndpointQos>
+void apply(const Qos& q, EndpointQos& qos) {
+  qos.reliability().kind = q.reliability == Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS
+                                                                   : dds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = q.durability == Durability::kTransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                                      : dds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = static_cast<int32_t>(q.depth);
+  // Sequences (images) vary in size: grow the preallocated samples instead of sizing them for the worst case.
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  // Data-sharing pools can block a writer behind a slow reader and outlive a killed process in /dev/shm.
+  qos.data_sharing().off();
+}
+
+}  // namespace
+
+void apply_qos(const Qos& qos, dds::DataWriterQos* out) { apply(qos, *out); }
+void apply_qos(const Qos& qos, dds::DataReaderQos* out) { apply(qos, *out); }
+
+dds::DomainParticipantQos participant_qos(const NodeOptions& o, const std::string& name) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos = factory->get_default_participant_qos();
-  qos.name(qualified_name(o.ns, o.name));
+  qos.name(name);
   // ROS 2 (Humble) reads the security enclave from USER_DATA.
   const std::string enclave = "enclave=/;";
   qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
@@ -48,22 +67,6 @@ dds::DomainParticipantQos participant_qos(const NodeOptions& o) {
   transport.listen_socket_buffer_size = o.udp_buffer_bytes;
   return qos;
 }
-
-template <class EndpointQos>
-void apply(const Qos& q, EndpointQos& qos) {
-  qos.reliability().kind = q.reliability == Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS
-                                                                   : dds::BEST_EFFORT_RELIABILITY_QOS;
-  qos.durability().kind = q.durability == Durability::kTransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                                                      : dds::VOLATILE_DURABILITY_QOS;
-  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = static_cast<int32_t>(q.depth);
-  // Sequences (images) vary in size: grow the preallocated samples instead of sizing them for the worst case.
-  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-  // Data-sharing pools can block a writer behind a slow reader and outlive a killed process in /dev/shm.
-  qos.data_sharing().off();
-}
-
-}  // namespace
 
 struct Node::DiagnosticsWriter {
   std::shared_ptr<Publisher<diagnostic_msgs::msg::DiagnosticArrayPubSubType>> publisher;
@@ -136,7 +139,8 @@ std::uint64_t Diagnostics::counter(const std::string& key) const {
 Node::Node(NodeOptions options)
     : options_(std::move(options)), log_(qualified_name(options_.ns, options_.name)) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
-  participant_ = factory->create_participant(options_.domain_id, participant_qos(options_));
+  participant_ = factory->create_participant(
+      options_.domain_id, participant_qos(options_, qualified_name(options_.ns, options_.name)));
   if (!participant_)
     throw std::runtime_error("cannot create a DDS participant on domain " +
                              std::to_string(options_.domain_id));

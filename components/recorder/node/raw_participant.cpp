@@ -1,7 +1,5 @@
 #include "raw_participant.hpp"
 
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
@@ -15,54 +13,11 @@ namespace msl::recorder {
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
-namespace {
-
-// The transports of msl::runtime::Node (components/common/src/node.cpp), for the same reasons given there.
-dds::DomainParticipantQos participant_qos(const runtime::NodeOptions& o, const std::string& name) {
-  dds::DomainParticipantQos qos =
-      dds::DomainParticipantFactory::get_instance()->get_default_participant_qos();
-  qos.name(name);
-  const std::string enclave = "enclave=/;";
-  qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
-  if (o.transport == "profile") return qos;
-  auto& transport = qos.transport();
-  transport.use_builtin_transports = false;
-  transport.user_transports.clear();
-  if (o.transport == "default" || o.transport == "shm") {
-    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-    shm->segment_size(o.shm_segment_bytes);
-    transport.user_transports.push_back(shm);
-  }
-  if (o.transport == "default" || o.transport == "udp") {
-    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-    udp->sendBufferSize = o.udp_buffer_bytes;
-    udp->receiveBufferSize = o.udp_buffer_bytes;
-    if (o.localhost_only) udp->interfaceWhiteList.emplace_back("127.0.0.1");
-    transport.user_transports.push_back(udp);
-  }
-  transport.send_socket_buffer_size = o.udp_buffer_bytes;
-  transport.listen_socket_buffer_size = o.udp_buffer_bytes;
-  return qos;
-}
-
-template <class EndpointQos>
-void apply(const Qos& q, EndpointQos& qos) {
-  qos.reliability().kind = q.reliability == Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS
-                                                                   : dds::BEST_EFFORT_RELIABILITY_QOS;
-  qos.durability().kind = q.durability == Durability::kTransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                                                      : dds::VOLATILE_DURABILITY_QOS;
-  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = static_cast<int32_t>(q.depth);
-  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-  qos.data_sharing().off();
-}
-
-}  // namespace
-
 RawParticipant::RawParticipant(const runtime::NodeOptions& options, const std::string& name) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::StatusMask mask = dds::StatusMask::none();
-  participant_ = factory->create_participant(options.domain_id, participant_qos(options, name), this, mask);
+  participant_ =
+      factory->create_participant(options.domain_id, runtime::participant_qos(options, name), this, mask);
   if (!participant_)
     throw std::runtime_error("cannot create a DDS participant on domain " +
                              std::to_string(options.domain_id));
@@ -121,7 +76,7 @@ dds::DataReader* RawParticipant::create_reader(const std::string& topic_name, co
                                                const Qos& qos, dds::DataReaderListener* listener) {
   auto* t = topic(topic_name, type_name);
   dds::DataReaderQos rqos = subscriber_->get_default_datareader_qos();
-  apply(qos, rqos);
+  runtime::apply_qos(qos, &rqos);
   auto* reader = subscriber_->create_datareader(t, rqos, listener, dds::StatusMask::data_available());
   if (!reader) throw std::runtime_error("cannot create a DDS reader on " + topic_name);
   return reader;
@@ -131,7 +86,7 @@ dds::DataWriter* RawParticipant::create_writer(const std::string& topic_name, co
                                                const Qos& qos) {
   auto* t = topic(topic_name, type_name);
   dds::DataWriterQos wqos = publisher_->get_default_datawriter_qos();
-  apply(qos, wqos);
+  runtime::apply_qos(qos, &wqos);
   auto* writer = publisher_->create_datawriter(t, wqos);
   if (!writer) throw std::runtime_error("cannot create a DDS writer on " + topic_name);
   return writer;

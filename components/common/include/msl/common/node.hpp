@@ -6,6 +6,7 @@
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -43,6 +44,14 @@ struct NodeOptions {
   std::uint32_t udp_buffer_bytes = 4u << 20;  ///< UDP socket buffers; 4 MiB keeps 640x480 frames at 30 fps
   double diagnostics_period_s = 1.0;          ///< /diagnostics heartbeat period
 };
+
+/// Participant QoS for `options` (name, USER_DATA enclave, transports). Shared with components that open a
+/// raw participant of their own (the recorder).
+eprosima::fastdds::dds::DomainParticipantQos participant_qos(const NodeOptions& options,
+                                                             const std::string& name);
+/// Our QoS in Fast DDS terms, plus the memory policy and data-sharing choice every endpoint uses.
+void apply_qos(const Qos& qos, eprosima::fastdds::dds::DataWriterQos* out);
+void apply_qos(const Qos& qos, eprosima::fastdds::dds::DataReaderQos* out);
 
 /// Declares the `node.*` parameters bound to `options` (defaults: the struct's, domain from ROS_DOMAIN_ID).
 void declare_node_options(params::ParameterSet& params, NodeOptions* options);
