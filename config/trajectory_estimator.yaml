@@ -10,13 +10,19 @@ measurement:
   min_radius_px: 1.0             # smaller apparent radii are rejected [px]
   max_radius_px: 200.0           # larger apparent radii are rejected [px]
   border_sigma_px: 1.5           # centre/radius sigma floor of a ball cut by the image border (partial arc) [px]
+  radius_sigma_fraction: 0.01    # radius sigma floor as a fraction of the radius (edge-model bias) [-]
+  stamp_sigma_s: 0.0006          # image stamp vs true exposure, 1-sigma (+-1 ms uniform); ball motion and camera turn [s]
   distance_model: exact_sphere   # exact_sphere (R / sin alpha) | paper_small_angle (paper eq. 6)
 
 physics:
   gravity_mps2: 9.81             # [m/s^2]
   ball_radius_m: 0.11            # FIFA size 5 [m]
   ball_mass_kg: 0.43             # [kg]
-  drag_coefficient: 0.25         # Cd, only for motion_model: drag
+  drag_coefficient: 0.3          # Cd prior mean (footballs 0.15-0.5), or Cd itself when not estimated
+  estimate_drag_coefficient: true  # drag model: Cd is a 7th unknown of the ML fit and the EKF, per flight
+  drag_coefficient_sigma: 0.1    # 1-sigma of the Cd prior (what a flight that does not observe Cd falls back to)
+  drag_coefficient_min: 0.0      # bounds of the fitted Cd
+  drag_coefficient_max: 1.2
   air_density_kgpm3: 1.2         # [kg/m^3]
   restitution: 0.65              # vertical coefficient of restitution at a floor bounce
   bounce_tangential_retention: 0.8  # fraction of horizontal velocity kept at a bounce
@@ -24,10 +30,10 @@ physics:
   rolling_max_vz_mps: 1.0        # below this vertical speed after a bounce the ball rolls [m/s]
   rk4_max_step_s: 0.02           # RK4 step of the drag model [s]
 
-motion_model: ballistic          # ballistic (paper eq. 7) | drag (quadratic air drag, RK4)
+motion_model: drag               # drag (quadratic air drag, RK4; real balls) | ballistic (paper eq. 7, drag-free)
 
 ml:
-  min_measurements: 5            # fewest measurements for a fit (paper: 8; efficient from 4, see tests)
+  min_measurements: 4            # fewest measurements for a fit (paper: 8; efficient from 4, see tests)
   max_measurements: 40           # most measurements in one batch fit
   max_iterations: 20             # Ceres Levenberg-Marquardt iterations
   cost_probability: 0.999        # chi-square(3N-6) quantile the fit cost must stay under
@@ -40,20 +46,24 @@ ekf:
   q_position_m2ps: 2.0e-8        # initial-state: P += Q dt, position diagonal [m^2/s]
   q_velocity_m2ps3: 2.0e-7       # initial-state: P += Q dt, velocity diagonal [m^2/s^3]
   q_acceleration_m2ps3: 1.0e-3   # current-state: white acceleration noise PSD [m^2/s^3]
+  q_drag_coefficient_1ps: 1.0e-5 # random walk of an estimated Cd: P_cd += q dt [1/s]
   gate_probability: 0.999        # chi-square(3) innovation gate
 
 tracker:
   max_candidates_per_frame: 32   # extra candidates (lowest score first) are dropped
-  max_tracks: 24                 # no new tracks beyond this
+  max_tracks: 24                 # live (not rejected) tracks; beyond, the stalest unfitted one makes room
   association_gate_probability: 0.999  # chi-square(3) gate on the predicted measurement (ml/ekf tracks)
   tentative_max_speed_mps: 15.0  # max ball speed assumed for a tentative track's first association [m/s]
   tentative_gate_sigma_rad: 0.02 # angular gate slack of tentative tracks [rad]
   tentative_max_log_range_ratio: 0.5  # max |log(d_candidate / d_predicted)| for tentative tracks
   static_gate_pose_sigma_rad: 0.003  # bearing slack of a static track's gate (camera pose drift) [rad]
-  tentative_timeout_s: 0.15      # tentative (or rejected) track without update this long is removed [s]
-  max_age_s: 0.3                 # ml/ekf track without update this long becomes lost [s]
+  static_probability: 0.999      # chi-square(3N-3) quantile of the static-object test
+  tentative_timeout_s: 0.15      # tentative track without a fit and without update this long is removed [s]
+  max_age_s: 0.4                 # track with a flight fit without update this long becomes lost; coasts before [s]
+  clutter_timeout_s: 1.5         # rejected track (clutter: audience, static objects) forgotten after [s]
+  max_clutter: 256               # rejected tracks remembered (least recently seen forgotten first)
   lost_keep_s: 0.5               # a lost track is removed after this [s]
-  max_ml_failures: 8             # unusable ML fits before rejecting as not ballistic
+  max_ml_failures: 8             # inconsistent ML fits before rejecting as not ballistic
   min_speed_mps: 1.5             # slower fitted tracks are rejected as static [m/s]
   field_length_m: 22.0           # along world x [m]
   field_width_m: 14.0            # along world y [m]

@@ -1,12 +1,14 @@
 # DDS-free trajectory estimator core (paper sections 3.2-3.5 + multi-target manager). The node lives in node/.
 add_library(msl_trajectory_estimator_core STATIC
   src/chi_square.cpp
+  src/association.cpp
   src/ekf.cpp
   src/hungarian.cpp
   src/measurement.cpp
   src/ml_estimator.cpp
   src/motion_model.cpp
   src/predictions.cpp
+  src/rejection.cpp
   src/track_manager.cpp)
 target_include_directories(msl_trajectory_estimator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -51,8 +51,6 @@ processes:
   - name: trajectory_estimator
     executable: msl_trajectory_estimator
     config: ../trajectory_estimator.yaml
-    # The scenarios simulate air drag (Cd 0.25), as real balls have: the drag-aware model lands 5x closer.
-    params: {motion_model: drag}
     # No depends_on: nav_fuser reports healthy only once robot data flows, which is at scenario time zero;
     # the estimator must be matched before then.
     respawn: {policy: on-failure, max_retries: 3}

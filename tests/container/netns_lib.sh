@@ -185,7 +185,7 @@ pipeline_start() {
     --set output="$WORK/rec.mcap"
   PID_REC=$!
   netns_run est "$WORK/est.out" "$WORK/est.err" "$bin/msl_trajectory_estimator" \
-    --config "$cfg/trajectory_estimator.yaml" "${common[@]}" --set motion_model=drag  # as sim.yaml
+    --config "$cfg/trajectory_estimator.yaml" "${common[@]}"
   PID_EST=$!
   netns_run nav "$WORK/nav.out" "$WORK/nav.err" "$bin/msl_nav_fuser" --config "$cfg/nav_fuser.yaml" "${common[@]}" \
     --set scenario_path="$scenario"

@@ -1,6 +1,7 @@
 #include "msl/evaluation/flight_evaluator.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace msl::evaluation {
@@ -37,6 +38,19 @@ void FlightEvaluator::add_truth(const TruthSample& s) {
   f.open = false;
   f.result.landing = s.stamp;
   f.result.true_landing = s.position.head<2>();
+  // The sample is near the contact, not at it (2 cm above the floor is 4 ms, 3 cm of travel, early in a lob):
+  // move it along its own ballistic arc to where the centre is exactly one radius above the floor.
+  if (contact) {
+    const double dz = s.position.z() - ball_radius_m_, vz = s.velocity.z(), g = 9.81;
+    const double disc = vz * vz + 2.0 * g * dz;
+    if (disc >= 0.0) {
+      const double tau = (vz + std::sqrt(disc)) / g;
+      if (std::abs(tau) < 0.05) {
+        f.result.true_landing += tau * s.velocity.head<2>();
+        f.result.landing = s.stamp + static_cast<TimeNs>(tau * 1e9);
+      }
+    }
+  }
   const auto error = [&](const std::optional<Eigen::Vector2d>& p) -> std::optional<double> {
     if (!p) return std::nullopt;
     return (*p - f.result.true_landing).norm();

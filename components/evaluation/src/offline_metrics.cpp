@@ -191,7 +191,7 @@ Metrics compute_metrics(const RunResult& run, double match_radius_m) {
 void write_tracks_csv(std::ostream& out, const RunResult& run) {
   out << "#timestamp [ns],track_id,phase,measurements,p_x [m],p_y [m],p_z [m],v_x [m s^-1],v_y [m s^-1],"
          "v_z [m s^-1],impact_timestamp [ns],impact_x [m],impact_y [m],impact_sigma_x [m],impact_sigma_y [m],"
-         "nis,confidence,segment,motion\n";
+         "nis,confidence,segment,motion,drag_coefficient,drag_coefficient_sigma\n";
   char b[512];
   for (const FrameRecord& f : run.frames) {
     for (const te::TrackOutput& t : f.tracks) {
@@ -209,8 +209,8 @@ void write_tracks_csv(std::ostream& out, const RunResult& run) {
       } else {
         out << ",,,,,";
       }
-      std::snprintf(b, sizeof b, "%.4f,%.4f,%d,%s\n", t.nis, t.confidence, t.segment,
-                    te::to_string(t.motion));
+      std::snprintf(b, sizeof b, "%.4f,%.4f,%d,%s,%.4f,%.4f\n", t.nis, t.confidence, t.segment,
+                    te::to_string(t.motion), t.drag_coefficient, t.drag_coefficient_sigma);
       out << b;
     }
   }

@@ -3,7 +3,8 @@
 namespace msl::trajectory_estimator {
 
 void declare_estimator_params(params::ParameterSet& s, EstimatorParams* c, EstimatorNodeParams* n) {
-  s.declare("motion_model", &n->motion_model, "flight model: ballistic (paper eq. 7) | drag (quadratic drag)")
+  s.declare("motion_model", &n->motion_model,
+            "flight model: drag (quadratic drag, default) | ballistic (paper eq. 7, drag-free)")
       .choices({"ballistic", "drag"});
 
   auto& m = c->measurement;
@@ -24,6 +25,11 @@ void declare_estimator_params(params::ParameterSet& s, EstimatorParams* c, Estim
   s.declare("measurement.border_sigma_px", &m.border_sigma_px,
             "sigma floor of a ball cut by the image border [px]")
       .range(0, 1000);
+  s.declare("measurement.radius_sigma_fraction", &m.radius_sigma_fraction,
+            "radius sigma floor as a fraction of the radius (edge-model bias)")
+      .range(0, 1);
+  s.declare("measurement.stamp_sigma_s", &m.stamp_sigma_s, "1-sigma of an image stamp vs the exposure [s]")
+      .range(0, 0.1);
   s.declare("measurement.distance_model", &n->distance_model,
             "range from radius: exact_sphere (R / sin alpha) | paper_small_angle (eq. 6)")
       .choices({"exact_sphere", "paper_small_angle"});
@@ -32,7 +38,16 @@ void declare_estimator_params(params::ParameterSet& s, EstimatorParams* c, Estim
   s.declare("physics.gravity_mps2", &p.gravity_mps2, "gravity [m/s^2]").range(9.0, 10.5);
   s.declare("physics.ball_radius_m", &p.ball_radius_m, "ball radius [m]").range(0.05, 0.2);
   s.declare("physics.ball_mass_kg", &p.ball_mass_kg, "ball mass [kg]").range(0.1, 1.0);
-  s.declare("physics.drag_coefficient", &p.drag_coefficient, "Cd (drag model only)").range(0, 1);
+  s.declare("physics.drag_coefficient", &p.drag_coefficient, "Cd prior mean, or Cd when not estimated")
+      .range(0, 1.5);
+  s.declare("physics.estimate_drag_coefficient", &p.estimate_drag_coefficient,
+            "drag model: estimate Cd per flight (7th unknown of the ML fit and the EKF)");
+  s.declare("physics.drag_coefficient_sigma", &p.drag_coefficient_sigma, "1-sigma of the Cd prior")
+      .range(1e-4, 10);
+  s.declare("physics.drag_coefficient_min", &p.drag_coefficient_min, "lower bound of the fitted Cd")
+      .range(0, 1.5);
+  s.declare("physics.drag_coefficient_max", &p.drag_coefficient_max, "upper bound of the fitted Cd")
+      .range(0, 5);
   s.declare("physics.air_density_kgpm3", &p.air_density_kgpm3, "air density [kg/m^3]").range(0.5, 1.5);
   s.declare("physics.restitution", &p.restitution, "vertical restitution at a bounce").range(0, 1);
   s.declare("physics.bounce_tangential_retention", &p.bounce_tangential_retention,
@@ -68,13 +83,17 @@ void declare_estimator_params(params::ParameterSet& s, EstimatorParams* c, Estim
   s.declare("ekf.q_velocity_m2ps3", &e.q_velocity_m2ps3, "initial-state Q, velocity [m^2/s^3]").range(0, 10);
   s.declare("ekf.q_acceleration_m2ps3", &e.q_acceleration_m2ps3, "current-state acceleration PSD [m^2/s^3]")
       .range(0, 100);
+  s.declare("ekf.q_drag_coefficient_1ps", &e.q_drag_coefficient_1ps, "random walk of an estimated Cd [1/s]")
+      .range(0, 10);
   s.declare("ekf.gate_probability", &e.gate_probability, "chi-square(3) innovation gate")
       .range(0.5, 0.999999);
 
   auto& t = c->tracker;
   s.declare("tracker.max_candidates_per_frame", &t.max_candidates_per_frame, "candidates kept per frame")
       .range(1, 10000);
-  s.declare("tracker.max_tracks", &t.max_tracks, "most simultaneous tracks").range(1, 1000);
+  s.declare("tracker.max_tracks", &t.max_tracks,
+            "most live (not rejected) tracks; the stalest unfitted one makes room")
+      .range(1, 1000);
   s.declare("tracker.association_gate_probability", &t.association_gate_probability, "chi-square(3) gate")
       .range(0.5, 0.999999);
   s.declare("tracker.tentative_max_speed_mps", &t.tentative_max_speed_mps,
@@ -88,11 +107,19 @@ void declare_estimator_params(params::ParameterSet& s, EstimatorParams* c, Estim
   s.declare("tracker.static_gate_pose_sigma_rad", &t.static_gate_pose_sigma_rad,
             "bearing slack of a static track's gate [rad]")
       .range(0, 1);
+  s.declare("tracker.static_probability", &t.static_probability,
+            "chi-square(3N-3) quantile of the static test")
+      .range(0.5, 0.999999);
+  s.declare("tracker.clutter_timeout_s", &t.clutter_timeout_s,
+            "rejected track forgotten after no update for [s]")
+      .range(0, 60);
+  s.declare("tracker.max_clutter", &t.max_clutter, "rejected tracks remembered").range(0, 100000);
   s.declare("tracker.tentative_timeout_s", &t.tentative_timeout_s, "tentative track removed after [s]")
       .range(0.01, 10);
-  s.declare("tracker.max_age_s", &t.max_age_s, "ml/ekf track lost after no update for [s]").range(0.01, 10);
+  s.declare("tracker.max_age_s", &t.max_age_s, "fitted track lost after no update for [s] (coasts before)")
+      .range(0.01, 10);
   s.declare("tracker.lost_keep_s", &t.lost_keep_s, "lost track pruned after [s]").range(0, 60);
-  s.declare("tracker.max_ml_failures", &t.max_ml_failures, "failed ML verdicts before 'not ballistic'")
+  s.declare("tracker.max_ml_failures", &t.max_ml_failures, "inconsistent ML fits before 'not ballistic'")
       .range(1, 1000);
   s.declare("tracker.min_speed_mps", &t.min_speed_mps, "slower fitted tracks are static [m/s]").range(0, 50);
   s.declare("tracker.field_length_m", &t.field_length_m, "field length along x [m]").range(1, 100);
@@ -146,7 +173,7 @@ void declare_estimator_params(params::ParameterSet& s, EstimatorParams* c, Estim
 }
 
 void finish_estimator_params(const EstimatorNodeParams& n, EstimatorParams* c) {
-  c->motion_model = n.motion_model == "drag" ? MotionModelType::kDrag : MotionModelType::kBallistic;
+  c->motion_model = n.motion_model == "ballistic" ? MotionModelType::kBallistic : MotionModelType::kDrag;
   c->measurement.distance_model =
       n.distance_model == "paper_small_angle" ? DistanceModel::kPaperSmallAngle : DistanceModel::kExactSphere;
   c->ekf.variant = n.ekf_variant == "current_state" ? EkfVariant::kCurrentState : EkfVariant::kInitialState;

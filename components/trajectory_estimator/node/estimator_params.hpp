@@ -27,7 +27,7 @@ struct EstimatorNodeParams {
   std::vector<double> fallback_intrinsics{};
   std::vector<double> fallback_distortion{0.0, 0.0, 0.0, 0.0, 0.0};
   int marker_points = 30;  ///< points on each predicted-trajectory LINE_STRIP
-  std::string motion_model = "ballistic";
+  std::string motion_model = "drag";
   std::string distance_model = "exact_sphere";
   std::string ekf_variant = "initial_state";
 };

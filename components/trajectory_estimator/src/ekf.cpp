@@ -1,43 +1,69 @@
-// Paper section 3.5 (initial-state EKF) and the current-state variant.
+// Paper section 3.5 (initial-state EKF) and the current-state variant, with the drag coefficient as an
+// optional 7th state.
 #include "msl/trajectory_estimator/ekf.hpp"
+
+#include <algorithm>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include "msl/trajectory_estimator/association.hpp"
 #include "msl/trajectory_estimator/chi_square.hpp"
 #include "msl/trajectory_estimator/measurement.hpp"
 
 namespace msl::trajectory_estimator {
 
 TrajectoryEkf::TrajectoryEkf(const EkfParams& params, const MotionModel& model)
-    : params_(params), model_(model), gate_(chi_square_quantile(params.gate_probability, 3.0)) {}
+    : params_(params),
+      model_(model),
+      gate_(chi_square_quantile(params.gate_probability, 3.0)),
+      estimate_cd_(model.estimates_drag()) {}
 
 void TrajectoryEkf::initialize(const StateEstimate& at_ref, TimeNs last_measurement_stamp) {
+  FlightEstimate f;
+  f.stamp = at_ref.stamp;
+  f.state << at_ref.state, (model_.type() == MotionModelType::kDrag ? model_.drag_coefficient() : 0.0);
+  f.covariance.setZero();
+  f.covariance.topLeftCorner<6, 6>() = at_ref.covariance;
+  initialize(f, last_measurement_stamp);
+}
+
+void TrajectoryEkf::initialize(const FlightEstimate& at_ref, TimeNs last_measurement_stamp) {
   initialized_ = true;
+  FlightEstimate f = at_ref;
+  if (!estimate_cd_) {  // a fixed coefficient: the model's, no variance, no correlation
+    f.state[6] = model_.type() == MotionModelType::kDrag ? model_.drag_coefficient() : 0.0;
+    f.covariance.row(6).setZero();
+    f.covariance.col(6).setZero();
+  }
   if (params_.variant == EkfVariant::kInitialState) {
-    state_ = at_ref;
+    state_ = f;
   } else {
-    Matrix6d f;
-    state_.state = model_.propagate(at_ref.state, to_seconds(last_measurement_stamp - at_ref.stamp), &f);
-    state_.covariance = f * at_ref.covariance * f.transpose();
+    Eigen::Matrix<double, 6, 7> j;
+    const Vector6d x = model_.propagate_flight(f.state, to_seconds(last_measurement_stamp - f.stamp), &j);
+    Matrix7d full = Matrix7d::Identity();
+    full.topRows<6>() = j;
+    state_.state << x, f.state[6];
+    state_.covariance = full * f.covariance * full.transpose();
     state_.stamp = last_measurement_stamp;
   }
   last_stamp_ = last_measurement_stamp;
 }
 
-Matrix6d TrajectoryEkf::process_noise(double dt) const {
-  Matrix6d q = Matrix6d::Zero();
+Matrix7d TrajectoryEkf::process_noise(double dt) const {
+  Matrix7d q = Matrix7d::Zero();
   if (params_.variant == EkfVariant::kInitialState) {
-    q.diagonal() << Eigen::Vector3d::Constant(params_.q_position_m2ps * dt),
+    q.diagonal().head<6>() << Eigen::Vector3d::Constant(params_.q_position_m2ps * dt),
         Eigen::Vector3d::Constant(params_.q_velocity_m2ps3 * dt);
   } else {
     const double a = params_.q_acceleration_m2ps3;
     const Eigen::Matrix3d i3 = Eigen::Matrix3d::Identity();
     q.topLeftCorner<3, 3>() = a * dt * dt * dt / 3.0 * i3;
-    q.topRightCorner<3, 3>() = a * dt * dt / 2.0 * i3;
-    q.bottomLeftCorner<3, 3>() = a * dt * dt / 2.0 * i3;
-    q.bottomRightCorner<3, 3>() = a * dt * i3;
+    q.block<3, 3>(0, 3) = a * dt * dt / 2.0 * i3;
+    q.block<3, 3>(3, 0) = a * dt * dt / 2.0 * i3;
+    q.block<3, 3>(3, 3) = a * dt * i3;
   }
+  if (estimate_cd_) q(6, 6) = params_.q_drag_coefficient_1ps * dt;
   return q;
 }
 
@@ -47,12 +73,19 @@ void TrajectoryEkf::predict(TimeNs t) {
   if (params_.variant == EkfVariant::kInitialState) {
     state_.covariance += process_noise(dt);  // X_k|k-1 = X_k-1, P += Q dt
   } else {
-    Matrix6d f;
-    state_.state = model_.propagate(state_.state, dt, &f);
+    Eigen::Matrix<double, 6, 7> j;
+    const Vector6d x = model_.propagate_flight(state_.state, dt, &j);
+    Matrix7d f = Matrix7d::Identity();
+    f.topRows<6>() = j;
+    state_.state.head<6>() = x;
     state_.covariance = f * state_.covariance * f.transpose() + process_noise(dt);
     state_.stamp = t;
   }
   last_stamp_ = t;
+}
+
+Vector6d TrajectoryEkf::state_at(TimeNs t, Eigen::Matrix<double, 6, 7>* jacobian) const {
+  return model_.propagate_flight(state_.state, to_seconds(t - state_.stamp), jacobian);
 }
 
 PredictedMeasurement TrajectoryEkf::predict_measurement(TimeNs t, const Eigen::Vector3d& camera_world) const {
@@ -68,30 +101,30 @@ EkfUpdateResult TrajectoryEkf::update(const Measurement& m) {
   EkfUpdateResult out;
   if (!initialized_) return out;
   predict(m.stamp);
-  Matrix6d f = Matrix6d::Identity();
-  Vector6d x_now = state_.state;
-  if (params_.variant == EkfVariant::kInitialState) {
-    x_now = model_.propagate(state_.state, to_seconds(m.stamp - state_.stamp), &f);
-  }
+  Eigen::Matrix<double, 6, 7> f;
+  const Vector6d x_now = state_at(m.stamp, &f);
   const Eigen::Vector3d p = x_now.head<3>();
-  // H = dh/dp * d(p_k)/dX (position rows of the transition; [I, t I] for the ballistic model).
-  Eigen::Matrix<double, 3, 6> h = measurement_jacobian(p, m.camera_position) * f.topRows<3>();
+  // H = dh/dp * d(p_k)/dX (position rows of the transition; [I, t I, 0] for the ballistic model).
+  Eigen::Matrix<double, 3, 7> h = measurement_jacobian(p, m.camera_position) * f.topRows<3>();
   const Eigen::Vector3d hz = measurement_function(p, m.camera_position);
-  out.innovation = measurement_residual(m.z, hz);
-  // Distance row in inverse-distance space (as in the ML residual): y0 = (z0 - h0) z0 / h0, H0 *= (z0 /
-  // h0)^2.
-  const double ratio = m.z.x() / hz.x();
-  out.innovation.x() *= ratio;
-  h.row(0) *= ratio * ratio;
-  const Eigen::Matrix<double, 6, 3> pht = state_.covariance * h.transpose();
-  out.innovation_covariance = h * pht + m.covariance;
-  const Eigen::LDLT<Eigen::Matrix3d> s_ldlt(out.innovation_covariance);
-  out.nis = out.innovation.dot(s_ldlt.solve(out.innovation));
+  const Eigen::Matrix3d r =
+      m.covariance + stamp_covariance(p, x_now.tail<3>(), m.camera_position, m.stamp_sigma_s);
+  const Innovation in = innovation(m.z, r, hz, h * state_.covariance * h.transpose());
+  out.innovation = in.y;
+  out.innovation_covariance = in.s;
+  out.nis = in.nis;
+  h.row(0) *= in.distance_row_scale;
+  const Eigen::Matrix<double, 7, 3> pht = state_.covariance * h.transpose();
+  const Eigen::LDLT<Eigen::Matrix3d> s_ldlt(in.s);
   if (!std::isfinite(out.nis) || out.nis > gate_) return out;
-  const Eigen::Matrix<double, 6, 3> k = s_ldlt.solve(pht.transpose()).transpose();
+  const Eigen::Matrix<double, 7, 3> k = s_ldlt.solve(pht.transpose()).transpose();
   state_.state += k * out.innovation;
-  const Matrix6d ikh = Matrix6d::Identity() - k * h;
-  state_.covariance = ikh * state_.covariance * ikh.transpose() + k * m.covariance * k.transpose();
+  if (estimate_cd_) {
+    const PhysicsParams& ph = model_.physics();
+    state_.state[6] = std::clamp(state_.state[6], ph.drag_coefficient_min, ph.drag_coefficient_max);
+  }
+  const Matrix7d ikh = Matrix7d::Identity() - k * h;
+  state_.covariance = ikh * state_.covariance * ikh.transpose() + k * r * k.transpose();
   state_.covariance = 0.5 * (state_.covariance + state_.covariance.transpose());
   out.applied = true;
   return out;
@@ -100,12 +133,12 @@ EkfUpdateResult TrajectoryEkf::update(const Measurement& m) {
 StateEstimate TrajectoryEkf::estimate_at(TimeNs t) const {
   StateEstimate out;
   out.stamp = t;
-  Matrix6d f;
-  out.state = model_.propagate(state_.state, to_seconds(t - state_.stamp), &f);
-  out.covariance = f * state_.covariance * f.transpose();
-  if (params_.variant == EkfVariant::kCurrentState && t > state_.stamp) {
-    out.covariance += process_noise(to_seconds(t - state_.stamp));
-  }
+  Eigen::Matrix<double, 6, 7> f;
+  out.state = state_at(t, &f);
+  Matrix7d p = state_.covariance;
+  if (params_.variant == EkfVariant::kCurrentState && t > state_.stamp)
+    p += process_noise(to_seconds(t - state_.stamp));
+  out.covariance = f * p * f.transpose();
   return out;
 }
 

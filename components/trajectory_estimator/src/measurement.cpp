@@ -54,7 +54,7 @@ double wrap_angle(double a) {
 MeasurementResult make_measurement(const BallCandidate& c, TimeNs stamp,
                                    const geometry::PinholeCamera& camera,
                                    const geometry::Pose3& T_world_camera, const MeasurementParams& params,
-                                   double ball_radius_m) {
+                                   double ball_radius_m, double camera_yaw_rate_radps) {
   MeasurementResult out;
   if (!std::isfinite(c.u_px) || !std::isfinite(c.v_px) || !std::isfinite(c.radius_px)) {
     out.status = MeasurementStatus::kNonFinite;
@@ -83,6 +83,10 @@ MeasurementResult make_measurement(const BallCandidate& c, TimeNs stamp,
     sr = params.radius_sigma_px;
     out.sigma_defaulted = true;
   }
+  // The edge model (blur, shading, the renderer or lens behind the image) biases the radius by a fraction of
+  // itself that averaging over frames does not remove: a floor proportional to the radius keeps range from
+  // the radius from being trusted beyond it.
+  sr = std::max(sr, params.radius_sigma_fraction * c.radius_px);
   // Cut by the image border: the circle comes from a partial arc, less certain than its fit claims.
   if (!camera.in_image(Eigen::Vector2d(c.u_px, c.v_px), c.radius_px)) {
     sc = std::max(sc, params.border_sigma_px);
@@ -121,6 +125,10 @@ MeasurementResult make_measurement(const BallCandidate& c, TimeNs stamp,
     cov(2, 2) += sp2 / (d2 * std::max(1e-6, std::cos(z.y()) * std::cos(z.y())));
   }
   cov(2, 2) += params.pose_heading_sigma_rad * params.pose_heading_sigma_rad;
+  if (std::isfinite(camera_yaw_rate_radps)) {
+    const double turn = camera_yaw_rate_radps * params.stamp_sigma_s;
+    cov(2, 2) += turn * turn;
+  }
   cov = 0.5 * (cov + cov.transpose());
 
   Measurement m;
@@ -131,6 +139,7 @@ MeasurementResult make_measurement(const BallCandidate& c, TimeNs stamp,
   m.point = back_project(z, m.camera_position);
   m.pixel = Eigen::Vector2d(c.u_px, c.v_px);
   m.radius_px = c.radius_px;
+  m.stamp_sigma_s = params.stamp_sigma_s;
   if (!m.point.allFinite() || !cov.allFinite()) {
     out.status = MeasurementStatus::kNonFinite;
     return out;
@@ -138,6 +147,14 @@ MeasurementResult make_measurement(const BallCandidate& c, TimeNs stamp,
   out.measurement = m;
   out.status = MeasurementStatus::kOk;
   return out;
+}
+
+Eigen::Matrix3d stamp_covariance(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& c,
+                                 double stamp_sigma_s) {
+  if (!(stamp_sigma_s > 0.0) || !v.allFinite()) return Eigen::Matrix3d::Zero();
+  const Eigen::Vector3d j = measurement_jacobian(p, c) * v * stamp_sigma_s;
+  const Eigen::Matrix3d out = j * j.transpose();
+  return out.allFinite() ? out : Eigen::Matrix3d::Zero();
 }
 
 Eigen::Vector3d measurement_function(const Eigen::Vector3d& p_world, const Eigen::Vector3d& camera_world) {

@@ -2,6 +2,7 @@
 // the arcsin argument height / distance).
 #include "msl/trajectory_estimator/ml_estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -16,6 +17,8 @@ namespace msl::trajectory_estimator {
 namespace {
 
 /// Residual of one measurement, whitened by sqrt-information: W (z_k - h(f(x0, t_k - t_ref))) (eq. 11-12).
+/// The drag coefficient is a parameter block of its own when it is estimated (CdResidual), else the
+/// constant of the motion model.
 class MeasurementResidual {
  public:
   MeasurementResidual(const Measurement& m, double dt_s, const detail::MotionConstants& motion)
@@ -27,13 +30,39 @@ class MeasurementResidual {
 
   template <typename T>
   bool operator()(const T* x0, T* residual) const {
+    T x[6];
+    detail::propagate(x0, dt_, motion_, x);
+    whitened(x, residual);
+    return true;
+  }
+
+  template <typename T>
+  bool operator()(const T* x0, const T* cd, T* residual) const {
+    T x[6];
+    detail::propagate_cd(x0, dt_, motion_, cd[0], x);
+    whitened(x, residual);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Measurement& m, double dt_s,
+                                     const detail::MotionConstants& motion) {
+    return new ceres::AutoDiffCostFunction<MeasurementResidual, 3, 6>(
+        new MeasurementResidual(m, dt_s, motion));
+  }
+  static ceres::CostFunction* CreateWithCd(const Measurement& m, double dt_s,
+                                           const detail::MotionConstants& motion) {
+    return new ceres::AutoDiffCostFunction<MeasurementResidual, 3, 6, 1>(
+        new MeasurementResidual(m, dt_s, motion));
+  }
+
+ private:
+  template <typename T>
+  void whitened(const T* x, T* residual) const {
     using std::asin;
     using std::atan2;
     using std::cos;
     using std::sin;
     using std::sqrt;
-    T x[6];
-    detail::propagate(x0, dt_, motion_, x);
     const T dx = x[0] - camera_.x();
     const T dy = x[1] - camera_.y();
     const T dz = x[2] - camera_.z();
@@ -49,21 +78,28 @@ class MeasurementResidual {
     for (int r = 0; r < 3; ++r) {
       residual[r] = sqrt_info_(r, 0) * e[0] + sqrt_info_(r, 1) * e[1] + sqrt_info_(r, 2) * e[2];
     }
-    return true;
   }
 
-  static ceres::CostFunction* Create(const Measurement& m, double dt_s,
-                                     const detail::MotionConstants& motion) {
-    return new ceres::AutoDiffCostFunction<MeasurementResidual, 3, 6>(
-        new MeasurementResidual(m, dt_s, motion));
-  }
-
- private:
   Eigen::Vector3d z_;
   Eigen::Vector3d camera_;
   Eigen::Matrix3d sqrt_info_;
   double dt_;
   detail::MotionConstants motion_;
+};
+
+/// Gaussian prior of the drag coefficient: (cd - mean) / sigma. Keeps Cd defined when the flight does not
+/// observe it (few frames, slow ball) and adds one residual for one parameter, so the dof stay 3N - 6.
+struct CdPrior {
+  double mean = 0.0;
+  double sigma = 1.0;
+  template <typename T>
+  bool operator()(const T* cd, T* residual) const {
+    residual[0] = (cd[0] - mean) / sigma;
+    return true;
+  }
+  static ceres::CostFunction* Create(double mean, double sigma) {
+    return new ceres::AutoDiffCostFunction<CdPrior, 1, 1>(new CdPrior{mean, sigma});
+  }
 };
 
 }  // namespace
@@ -106,9 +142,11 @@ std::optional<Vector6d> MlEstimator::closed_form_initialization(const std::vecto
 }
 
 MlResult MlEstimator::fit(const std::vector<Measurement>& ms, TimeNs t_ref,
-                          const std::optional<Vector6d>& initial_guess) const {
+                          const std::optional<Vector6d>& initial_guess,
+                          const std::optional<double>& drag_guess) const {
   MlResult out;
   out.estimate.stamp = t_ref;
+  out.flight.stamp = t_ref;
   out.measurements = static_cast<int>(ms.size());
   out.dof = 3 * out.measurements - 6;
   out.verdict.enough_measurements = out.measurements >= std::max(3, params_.min_measurements);
@@ -116,12 +154,31 @@ MlResult MlEstimator::fit(const std::vector<Measurement>& ms, TimeNs t_ref,
   if (!x0 || !x0->allFinite()) x0 = closed_form_initialization(ms, t_ref);
   if (!x0) return out;
 
-  const auto motion = detail::MotionConstants::from(model_.type(), model_.physics());
+  const PhysicsParams& ph = model_.physics();
+  const bool with_cd = model_.estimates_drag();
+  const auto motion = detail::MotionConstants::from(model_.type(), ph);
   Vector6d x = *x0;
+  double cd = ph.drag_coefficient;
+  if (with_cd && drag_guess && std::isfinite(*drag_guess))
+    cd = std::clamp(*drag_guess, ph.drag_coefficient_min, ph.drag_coefficient_max);
   ceres::Problem problem;
-  for (const Measurement& m : ms) {
-    problem.AddResidualBlock(MeasurementResidual::Create(m, to_seconds(m.stamp - t_ref), motion), nullptr,
-                             x.data());
+  const MotionModel start_model = model_.with_drag_coefficient(cd);
+  for (Measurement m : ms) {
+    const double dt = to_seconds(m.stamp - t_ref);
+    // Stamp error: R_k grows with the ball's image motion, taken at the starting state (one reweighting).
+    const Vector6d at = start_model.propagate(x, dt);
+    m.covariance += stamp_covariance(at.head<3>(), at.tail<3>(), m.camera_position, m.stamp_sigma_s);
+    if (with_cd) {
+      problem.AddResidualBlock(MeasurementResidual::CreateWithCd(m, dt, motion), nullptr, x.data(), &cd);
+    } else {
+      problem.AddResidualBlock(MeasurementResidual::Create(m, dt, motion), nullptr, x.data());
+    }
+  }
+  if (with_cd) {
+    problem.AddResidualBlock(CdPrior::Create(ph.drag_coefficient, std::max(1e-6, ph.drag_coefficient_sigma)),
+                             nullptr, &cd);
+    problem.SetParameterLowerBound(&cd, 0, ph.drag_coefficient_min);
+    problem.SetParameterUpperBound(&cd, 0, ph.drag_coefficient_max);
   }
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
@@ -137,29 +194,36 @@ MlResult MlEstimator::fit(const std::vector<Measurement>& ms, TimeNs t_ref,
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
   out.iterations = static_cast<int>(summary.iterations.size());
-  out.verdict.solver_usable = summary.IsSolutionUsable() && x.allFinite();
+  out.verdict.solver_usable = summary.IsSolutionUsable() && x.allFinite() && std::isfinite(cd);
   out.estimate.state = x;
+  out.flight.state << x, (model_.type() == MotionModelType::kDrag ? cd : 0.0);
   if (!out.verdict.solver_usable) return out;
 
-  // Covariance = (J^T J)^-1 of the whitened Jacobian at the solution.
+  // Covariance = (J^T J)^-1 of the whitened Jacobian at the solution (7x7 with Cd, prior included).
   double cost = 0.0;
   ceres::CRSMatrix jac;
-  problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, &jac);
+  ceres::Problem::EvaluateOptions eval;
+  eval.parameter_blocks = {x.data()};
+  if (with_cd) eval.parameter_blocks.push_back(&cd);
+  problem.Evaluate(eval, &cost, nullptr, nullptr, &jac);
   out.chi2 = 2.0 * cost;
   out.normalized_cost = out.dof > 0 ? out.chi2 / out.dof : INFINITY;
-  Matrix6d info = Matrix6d::Zero();
+  const int np = with_cd ? 7 : 6;
+  Eigen::MatrixXd info = Eigen::MatrixXd::Zero(np, np);
   for (int r = 0; r < jac.num_rows; ++r) {
-    Eigen::Matrix<double, 1, 6> row = Eigen::Matrix<double, 1, 6>::Zero();
+    Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(np);
     for (int k = jac.rows[r]; k < jac.rows[r + 1]; ++k) row[jac.cols[k]] = jac.values[k];
     info += row.transpose() * row;
   }
-  Eigen::LLT<Matrix6d> llt(info);
+  Eigen::LLT<Eigen::MatrixXd> llt(info);
   if (llt.info() == Eigen::Success) {
-    out.estimate.covariance = llt.solve(Matrix6d::Identity());
-    out.estimate.covariance = 0.5 * (out.estimate.covariance + out.estimate.covariance.transpose());
+    const Eigen::MatrixXd cov = llt.solve(Eigen::MatrixXd::Identity(np, np));
+    out.flight.covariance.setZero();
+    out.flight.covariance.topLeftCorner(np, np) = 0.5 * (cov + cov.transpose());
+    out.estimate.covariance = out.flight.covariance.topLeftCorner<6, 6>();
     const double pos_sigma = std::sqrt(out.estimate.covariance.topLeftCorner<3, 3>().trace());
     const double vel_sigma = std::sqrt(out.estimate.covariance.bottomRightCorner<3, 3>().trace());
-    out.verdict.covariance_ok = out.estimate.covariance.allFinite() &&
+    out.verdict.covariance_ok = out.flight.covariance.allFinite() &&
                                 pos_sigma <= params_.max_position_sigma_m &&
                                 vel_sigma <= params_.max_velocity_sigma_mps;
   }

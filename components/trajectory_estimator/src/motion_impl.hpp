@@ -14,6 +14,7 @@ struct MotionConstants {
   MotionModelType type = MotionModelType::kBallistic;
   double g = 9.81;             // [m/s^2]
   double k_drag = 0.0;         // 0.5 rho Cd A / m [1/m]
+  double k_per_cd = 0.0;       // 0.5 rho A / m [1/m]: k_drag = k_per_cd * Cd
   double rolling_decel = 0.6;  // [m/s^2]
   double rk4_max_step = 0.02;  // [s]
 
@@ -22,7 +23,8 @@ struct MotionConstants {
     c.type = type;
     c.g = p.gravity_mps2;
     const double area = M_PI * p.ball_radius_m * p.ball_radius_m;
-    c.k_drag = 0.5 * p.air_density_kgpm3 * p.drag_coefficient * area / p.ball_mass_kg;
+    c.k_per_cd = 0.5 * p.air_density_kgpm3 * area / p.ball_mass_kg;
+    c.k_drag = c.k_per_cd * p.drag_coefficient;
     c.rolling_decel = p.rolling_deceleration_mps2;
     c.rk4_max_step = p.rk4_max_step_s > 1e-4 ? p.rk4_max_step_s : 1e-4;
     return c;
@@ -40,9 +42,9 @@ void propagate_ballistic(const T* x, double dt, double g, T* out) {
   out[5] = x[5] - g * dt;
 }
 
-// dv/dt = -g e_z - k |v| v.
-template <typename T>
-void drag_derivative(const T* s, double g, double k, T* ds) {
+// dv/dt = -g e_z - k |v| v. K is double, or T when the drag constant is estimated with the state.
+template <typename T, typename K>
+void drag_derivative(const T* s, double g, const K& k, T* ds) {
   using std::sqrt;
   const T speed = sqrt(s[3] * s[3] + s[4] * s[4] + s[5] * s[5] + 1e-12);
   ds[0] = s[3];
@@ -54,20 +56,20 @@ void drag_derivative(const T* s, double g, double k, T* ds) {
 }
 
 // Classic RK4 with n = ceil(|dt| / max_step) equal steps (dt may be negative).
-template <typename T>
-void propagate_drag(const T* x, double dt, const MotionConstants& c, T* out) {
+template <typename T, typename K>
+void propagate_drag(const T* x, double dt, const MotionConstants& c, const K& k, T* out) {
   const int n = std::max(1, static_cast<int>(std::ceil(std::abs(dt) / c.rk4_max_step)));
   const double h = dt / n;
   T s[6], k1[6], k2[6], k3[6], k4[6], tmp[6];
   for (int i = 0; i < 6; ++i) s[i] = x[i];
   for (int step = 0; step < n; ++step) {
-    drag_derivative(s, c.g, c.k_drag, k1);
+    drag_derivative(s, c.g, k, k1);
     for (int i = 0; i < 6; ++i) tmp[i] = s[i] + 0.5 * h * k1[i];
-    drag_derivative(tmp, c.g, c.k_drag, k2);
+    drag_derivative(tmp, c.g, k, k2);
     for (int i = 0; i < 6; ++i) tmp[i] = s[i] + 0.5 * h * k2[i];
-    drag_derivative(tmp, c.g, c.k_drag, k3);
+    drag_derivative(tmp, c.g, k, k3);
     for (int i = 0; i < 6; ++i) tmp[i] = s[i] + h * k3[i];
-    drag_derivative(tmp, c.g, c.k_drag, k4);
+    drag_derivative(tmp, c.g, k, k4);
     for (int i = 0; i < 6; ++i) s[i] = s[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   }
   for (int i = 0; i < 6; ++i) out[i] = s[i];
@@ -95,11 +97,12 @@ void propagate_rolling(const T* x, double dt, double a, T* out) {
   out[5] = x[5];
 }
 
-template <typename T>
-void propagate(const T* x, double dt, const MotionConstants& c, T* out) {
+// cd: the drag coefficient, a double or a T estimated with the state (only the drag model uses it).
+template <typename T, typename K>
+void propagate_cd(const T* x, double dt, const MotionConstants& c, const K& cd, T* out) {
   switch (c.type) {
     case MotionModelType::kDrag:
-      propagate_drag(x, dt, c, out);
+      propagate_drag(x, dt, c, cd * c.k_per_cd, out);
       return;
     case MotionModelType::kRolling:
       propagate_rolling(x, dt, c.rolling_decel, out);
@@ -109,6 +112,15 @@ void propagate(const T* x, double dt, const MotionConstants& c, T* out) {
       propagate_ballistic(x, dt, c.g, out);
       return;
   }
+}
+
+template <typename T>
+void propagate(const T* x, double dt, const MotionConstants& c, T* out) {
+  if (c.type == MotionModelType::kDrag) {
+    propagate_drag(x, dt, c, c.k_drag, out);
+    return;
+  }
+  propagate_cd(x, dt, c, 0.0, out);
 }
 
 }  // namespace msl::trajectory_estimator::detail

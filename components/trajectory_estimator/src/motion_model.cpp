@@ -41,6 +41,40 @@ Vector6d MotionModel::propagate(const Vector6d& x, double dt_s, Matrix6d* jacobi
   return out;
 }
 
+MotionModel MotionModel::with_drag_coefficient(double cd) const {
+  PhysicsParams p = physics_;
+  p.drag_coefficient = cd;
+  return MotionModel(type_, p);
+}
+
+bool MotionModel::estimates_drag() const {
+  return type_ == MotionModelType::kDrag && physics_.estimate_drag_coefficient;
+}
+
+Vector6d MotionModel::propagate_flight(const Vector7d& x, double dt_s,
+                                       Eigen::Matrix<double, 6, 7>* jacobian) const {
+  const auto c = detail::MotionConstants::from(type_, physics_);
+  Vector6d out;
+  if (type_ != MotionModelType::kDrag) {
+    Matrix6d j6;
+    out = propagate(Vector6d(x.head<6>()), dt_s, jacobian != nullptr ? &j6 : nullptr);
+    if (jacobian != nullptr) {
+      jacobian->leftCols<6>() = j6;
+      jacobian->col(6).setZero();
+    }
+    return out;
+  }
+  using Jet = ceres::Jet<double, 7>;
+  Jet xj[7], oj[6];
+  for (int i = 0; i < 7; ++i) xj[i] = Jet(x[i], i);
+  detail::propagate_cd(xj, dt_s, c, xj[6], oj);
+  for (int i = 0; i < 6; ++i) {
+    out[i] = oj[i].a;
+    if (jacobian != nullptr) jacobian->row(i) = oj[i].v.transpose();
+  }
+  return out;
+}
+
 std::optional<double> MotionModel::time_to_floor(const Vector6d& x, double horizon_s) const {
   const double r = physics_.ball_radius_m;
   if (type_ == MotionModelType::kRolling || !x.allFinite()) return std::nullopt;

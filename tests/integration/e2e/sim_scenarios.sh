@@ -27,7 +27,7 @@ for s in "${scenarios[@]}"; do
   "$HERE/judge_flight.sh" "$BIN" "$yaml" "$TMP/$s.live" "$s live" || failed=1
 
   "$BIN/msl_scene_export" "$yaml" "$TMP/$s.ds" >/dev/null || fail "$s: msl_scene_export failed"
-  "$BIN/msl-eval" "$TMP/$s.ds" --config-dir "$SRC/config" --set trajectory_estimator.motion_model=drag \
+  "$BIN/msl-eval" "$TMP/$s.ds" --config-dir "$SRC/config" \
     >"$TMP/$s.offline" 2>&1 || { cat "$TMP/$s.offline"; fail "$s: msl-eval failed"; }
   live=$(flight_row "$TMP/$s.live") offline=$(flight_row "$TMP/$s.offline")
   echo "$s live:    $live"

@@ -36,7 +36,7 @@ for f in cam0/data.csv cam0/sensor.yaml imu0/data.csv imu0/sensor.yaml joints0/d
   [ -s "$work/ds/$f" ] || fail "exported dataset lacks $f"
 done
 # Same estimator settings as sim.yaml (drag-aware model).
-"$bin/msl-eval" "$work/ds" --config-dir "$src/config" --set trajectory_estimator.motion_model=drag \
+"$bin/msl-eval" "$work/ds" --config-dir "$src/config" \
   >"$work/eval.out" 2>&1 || { cat "$work/eval.out"; fail "msl-eval on the exported dataset failed"; }
 cat "$work/eval.out"
 offline=$(flight_row "$work/eval.out")

@@ -134,14 +134,20 @@ Observation observe(const Kick& kick, const RobotMotion& robot, const geometry::
     const double t = to_seconds(stamp) - 1.0;
     if (t >= t_end || static_cast<int>(obs.measurements.size()) >= opt.max_measurements) break;
     const Vector6d x = kick.at(t);
-    const geometry::Pose3 pose = robot.camera_pose(t);
-    const auto clean = render(x.head<3>(), pose, camera, nullptr, 0.0);
-    const auto cand = render(x.head<3>(), pose, camera, rng, opt.pixel_sigma_px);
+    // The image shows the ball (and the camera) at the exposure, off the stamp by the jitter.
+    const double t_exposure =
+        t + (opt.stamp_jitter_s > 0.0 && rng != nullptr
+                 ? std::uniform_real_distribution<double>(-1.0, 1.0)(*rng) * opt.stamp_jitter_s
+                 : 0.0);
+    const geometry::Pose3 pose = robot.camera_pose(t_exposure);
+    const Vector6d x_exposure = kick.at(t_exposure);
+    const auto clean = render(x.head<3>(), robot.camera_pose(t), camera, nullptr, 0.0);
+    const auto cand = render(x_exposure.head<3>(), pose, camera, rng, opt.pixel_sigma_px);
     if (!clean || !cand) {
       if (seen) break;
       continue;
     }
-    geometry::Pose3 est_pose = pose;
+    geometry::Pose3 est_pose = robot.camera_pose(t);  // looked up at the stamp
     if (opt.use_pose_history) {
       const auto p = history.lookup(stamp);
       if (!p) continue;
@@ -156,7 +162,7 @@ Observation observe(const Kick& kick, const RobotMotion& robot, const geometry::
     seen = true;
     obs.measurements.push_back(*m.measurement);
     obs.truth.push_back(x);
-    obs.true_poses.push_back(pose);
+    obs.true_poses.push_back(robot.camera_pose(t));
     obs.clean_candidates.push_back(*clean);
   }
   return obs;

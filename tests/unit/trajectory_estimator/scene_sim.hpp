@@ -90,6 +90,9 @@ struct ObserveOptions {
   double pose_position_sigma_m = 0.0;  ///< noise on the pose samples given to the estimator
   double pose_heading_sigma_rad = 0.0;
   bool use_pose_history = false;  ///< poses sampled at 200 Hz (+ noise) and interpolated at image stamps
+  /// Exposures happen uniformly within +- this of the stamp (a driver's stamp jitter; the estimator's default
+  /// stamp_sigma_s = 0.6 ms models +-1 ms) [s]
+  double stamp_jitter_s = 0.001;
 };
 
 /// Frames at 30 fps from the kick until the ball lands or leaves the image (after it was seen) or

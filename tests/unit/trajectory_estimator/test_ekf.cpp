@@ -24,6 +24,7 @@ struct EkfMc {
   double final_pos_rmse_m = 0.0;   // at the last image
   int updates = 0;
   int runs = 0;
+  int unusable_fits = 0;  // hand-off fits failing the 0.999 cost test: about 1 in 1000 by construction
 };
 
 EkfMc run(EkfVariant variant, int runs, unsigned seed, bool with_ml_comparison) {
@@ -49,7 +50,7 @@ EkfMc run(EkfVariant variant, int runs, unsigned seed, bool with_ml_comparison) 
     const TimeNs t_ref = ms.front().stamp;
     std::vector<Measurement> head(ms.begin(), ms.begin() + handoff);
     const MlResult fit = ml.fit(head, t_ref);
-    EXPECT_TRUE(fit.verdict.usable());
+    out.unusable_fits += fit.verdict.usable() ? 0 : 1;
     TrajectoryEkf ekf(ep, model);
     ekf.initialize(fit.estimate, head.back().stamp);
     std::optional<Vector6d> ml_guess = fit.estimate.state;
@@ -93,6 +94,7 @@ TEST(Ekf, ConsistentWithShippedQ) {
   EXPECT_GE(s.mean_nees_final, lo);
   EXPECT_LE(s.mean_nees_final, hi);
   EXPECT_GE(s.nis_inside_fraction, 0.93);
+  EXPECT_LE(s.unusable_fits, 5);         // of 500: the cost test at 0.999 plus the stamp-jitter reweighting
   EXPECT_LE(s.ml_ekf_diff_std_m, 0.02);  // paper section 5: ML and EKF within 2 cm std dev
 }
 
@@ -107,6 +109,7 @@ TEST(Ekf, CurrentStateVariantAgainstPaperInitialState) {
       cur.nis_inside_fraction, cur.final_pos_rmse_m);
   // Both consistent enough to be usable; the current-state filter pays for its process noise with accuracy.
   EXPECT_GE(cur.nis_inside_fraction, 0.93);
+  EXPECT_LE(init.unusable_fits + cur.unusable_fits, 10);
   EXPECT_LT(cur.mean_nees_final, 9.0);
   EXPECT_LT(init.final_pos_rmse_m, 0.1);
   EXPECT_LT(cur.final_pos_rmse_m, 0.15);

@@ -20,17 +20,19 @@ struct McStats {
 };
 
 McStats run_ml_mc(const sim::Kick& kick, int n_meas, int runs, unsigned seed, int min_measurements = 3,
-                  DistanceModel distance_model = DistanceModel::kExactSphere) {
+                  DistanceModel distance_model = DistanceModel::kExactSphere, double stamp_jitter_s = 0.001) {
   const auto camera = sim::default_camera();
   const auto robot = sim::static_robot();
   MeasurementParams mp;
   mp.distance_model = distance_model;
+  if (stamp_jitter_s == 0.0) mp.stamp_sigma_s = 0.0;
   MlParams mlp;
   mlp.min_measurements = min_measurements;
   const MlEstimator ml(mlp, MotionModel(MotionModelType::kBallistic));
   std::mt19937 rng(seed);
   sim::ObserveOptions opt;
   opt.max_measurements = n_meas;
+  opt.stamp_jitter_s = stamp_jitter_s;
   McStats s;
   Vector6d sq = Vector6d::Zero();
   int usable = 0;
@@ -115,10 +117,11 @@ TEST(MlCrlb, SmallestSafeMeasurementCount) {
   EXPECT_LT(smallest_usable - MlParams{}.min_measurements, TrackerParams{}.max_ml_failures);
 }
 
-// Paper eq. 6 (small angle, world azimuth difference) against the exact sphere distance, same data.
+// Paper eq. 6 (small angle, world azimuth difference) against the exact sphere distance, same data (exact
+// stamps: the distance model is what differs).
 TEST(MlCrlb, ExactSphereDistanceBeatsPaperSmallAngle) {
-  const McStats exact = run_ml_mc(kLobA, 15, 500, 4001, 3, DistanceModel::kExactSphere);
-  const McStats paper = run_ml_mc(kLobA, 15, 500, 4001, 3, DistanceModel::kPaperSmallAngle);
+  const McStats exact = run_ml_mc(kLobA, 15, 500, 4001, 3, DistanceModel::kExactSphere, 0.0);
+  const McStats paper = run_ml_mc(kLobA, 15, 500, 4001, 3, DistanceModel::kPaperSmallAngle, 0.0);
   print("A exact-sphere", 15, exact);
   print("A paper-eq6", 15, paper);
   EXPECT_LT(exact.rmse.head<3>().norm(), paper.rmse.head<3>().norm());

@@ -170,10 +170,12 @@ TEST(TrackManager, BadInputIsCountedNeverACrash) {
   f = m.process_frame(1'066'000'000, pose, camera, many);
   EXPECT_TRUE(f.processed);
   EXPECT_EQ(f.counters.candidates_over_limit, 1000u - params.tracker.max_candidates_per_frame);
-  EXPECT_LE(m.track_count(), params.tracker.max_tracks);
+  EXPECT_LE(m.live_track_count(), params.tracker.max_tracks);
+  EXPECT_LE(m.track_count(), params.tracker.max_tracks + params.tracker.max_clutter);
   EXPECT_GT(f.counters.tracks_not_created_limit, 0u);
   for (int k = 0; k < 10; ++k) m.process_frame(1'100'000'000 + k * 33'333'333, pose, camera, many);
-  EXPECT_LE(m.track_count(), params.tracker.max_tracks);
+  EXPECT_LE(m.live_track_count(), params.tracker.max_tracks);
+  EXPECT_LE(m.track_count(), params.tracker.max_tracks + params.tracker.max_clutter);
   const ManagerCounters& c = m.counters();
   EXPECT_EQ(c.frames_dropped_out_of_order, 2u);
   EXPECT_EQ(c.frames_dropped_no_pose, 3u);

@@ -75,7 +75,8 @@ struct Metrics {
 /// and the next one), as /sim/ball_truth leads /ball/tracks in a live run.
 Metrics compute_metrics(const RunResult& run, double match_radius_m = 1.0);
 
-/// tracks.csv (DATASET.md "Track output"), plus the columns nis, confidence, segment, motion.
+/// tracks.csv (DATASET.md "Track output"), plus the columns nis, confidence, segment, motion,
+/// drag_coefficient, drag_coefficient_sigma.
 void write_tracks_csv(std::ostream& out, const RunResult& run);
 /// metrics.json (numbers in SI units; null where a value does not exist).
 std::string metrics_json(const Metrics& m, const RunResult& run);

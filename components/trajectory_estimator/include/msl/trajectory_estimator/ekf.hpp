@@ -4,8 +4,9 @@
 // noise Q = q [dt^3/3 I, dt^2/2 I; dt^2/2 I, dt I]. Update: innovation z - h (the paper's "+" is a slip),
 // S = H P H^T + R, Joseph-form covariance update, chi-square(3) gate on the NIS. The distance component is
 // compared in inverse-distance space (y0 = (z0 - h0) z0 / h0), like the ML residual, because the apparent
-// radius
-// (~ 1/d) is what carries Gaussian noise.
+// radius (~ 1/d) is what carries Gaussian noise. With a drag model that estimates Cd the state has a 7th
+// component, the drag coefficient (random walk q_drag_coefficient_1ps); otherwise it is fixed (zero
+// variance).
 #pragma once
 
 #include "msl/trajectory_estimator/motion_model.hpp"
@@ -34,6 +35,8 @@ class TrajectoryEkf {
   TrajectoryEkf(const EkfParams& params, const MotionModel& model);
 
   /// Seeds the filter with a state at t_ref (e.g. the ML fit) and the time of the last measurement it used.
+  void initialize(const FlightEstimate& at_ref, TimeNs last_measurement_stamp);
+  /// Same with the model's drag coefficient, known (zero variance).
   void initialize(const StateEstimate& at_ref, TimeNs last_measurement_stamp);
   bool initialized() const { return initialized_; }
 
@@ -48,19 +51,27 @@ class TrajectoryEkf {
   /// variant process noise is added for t after the last update).
   StateEstimate estimate_at(TimeNs t) const;
   /// Internal state: at t_ref (initial-state variant) or at the last update (current-state variant).
-  const StateEstimate& state() const { return state_; }
+  StateEstimate state() const { return state_.kinematic(); }
+  /// The same with the drag coefficient.
+  const FlightEstimate& flight_state() const { return state_; }
+  /// Current drag coefficient estimate and its 1-sigma (0 when fixed).
+  double drag_coefficient() const { return state_.drag_coefficient(); }
+  double drag_coefficient_sigma() const { return state_.drag_coefficient_sigma(); }
   TimeNs last_stamp() const { return last_stamp_; }
   const EkfParams& params() const { return params_; }
   const MotionModel& model() const { return model_; }
 
  private:
-  Matrix6d process_noise(double dt) const;
+  Matrix7d process_noise(double dt) const;
+  /// Ball state at t from the internal state and d(state)/d(internal state).
+  Vector6d state_at(TimeNs t, Eigen::Matrix<double, 6, 7>* jacobian) const;
 
   EkfParams params_;
   MotionModel model_;
   double gate_ = 0.0;
   bool initialized_ = false;
-  StateEstimate state_;
+  bool estimate_cd_ = false;
+  FlightEstimate state_;
   TimeNs last_stamp_ = 0;
 };
 

@@ -32,10 +32,17 @@ struct MeasurementResult {
 /// form R / delta-azimuth, available as DistanceModel::kPaperSmallAngle). R_k = G diag(sc^2, sc^2, sr^2) G^T
 /// with G = dz/d(u, v, r) by central differences, plus the camera pose noise of params; sigma_dist therefore
 /// grows as d^2 sigma_r / (f R).
+/// camera_yaw_rate_radps: the camera's yaw rate at the stamp; with params.stamp_sigma_s it adds the azimuth
+/// error of a stamp off the exposure while the camera turns.
 MeasurementResult make_measurement(const BallCandidate& candidate, TimeNs stamp,
                                    const geometry::PinholeCamera& camera,
                                    const geometry::Pose3& T_world_camera, const MeasurementParams& params,
-                                   double ball_radius_m);
+                                   double ball_radius_m, double camera_yaw_rate_radps = 0.0);
+
+/// Covariance a stamp error of stamp_sigma_s adds to the measurement of a ball at p_world moving at v_world
+/// seen from camera_world: J J^T sigma^2 with J = dh/dp v [m^2, rad^2].
+Eigen::Matrix3d stamp_covariance(const Eigen::Vector3d& p_world, const Eigen::Vector3d& v_world,
+                                 const Eigen::Vector3d& camera_world, double stamp_sigma_s);
 
 /// h(p): predicted measurement [m, rad, rad] of a ball centre p_world seen from camera_world (paper eq. 12).
 Eigen::Vector3d measurement_function(const Eigen::Vector3d& p_world, const Eigen::Vector3d& camera_world);

@@ -18,11 +18,20 @@ struct MlVerdict {
   bool cost_consistent = false;      ///< chi2 = sum of whitened squared residuals <= chi2inv(p, 3N - 6)
   bool covariance_ok = false;  ///< covariance positive definite and position/velocity sigmas under limits
   bool usable() const { return enough_measurements && solver_usable && cost_consistent && covariance_ok; }
+  /// The first test that failed (too_few, solver, cost, covariance), or "" when usable.
+  const char* failure() const {
+    if (!enough_measurements) return "too_few";
+    if (!solver_usable) return "solver";
+    if (!cost_consistent) return "cost";
+    if (!covariance_ok) return "covariance";
+    return "";
+  }
 };
 
 /// Result of a fit. covariance = (J^T R^-1 J)^-1 at the solution.
 struct MlResult {
   StateEstimate estimate;        ///< state at t_ref (estimate.stamp = t_ref) and its covariance
+  FlightEstimate flight;         ///< the same with the drag coefficient (estimated, or fixed: zero variance)
   double chi2 = 0.0;             ///< sum_k e_k^T R_k^-1 e_k at the solution (2 x Ceres cost)
   int dof = 0;                   ///< 3N - 6
   double normalized_cost = 0.0;  ///< chi2 / dof (about 1 for a consistent fit)
@@ -37,9 +46,12 @@ class MlEstimator {
   MlEstimator(const MlParams& params, const MotionModel& model);
 
   /// Fits the measurements (any order; stamps relative to t_ref). initial_guess: state at t_ref to start from
-  /// (e.g. the previous fit); otherwise the closed-form initialisation.
+  /// (e.g. the previous fit); otherwise the closed-form initialisation. With a drag model that estimates Cd
+  /// (PhysicsParams::estimate_drag_coefficient) Cd is a 7th unknown with a Gaussian prior
+  /// (drag_coefficient, drag_coefficient_sigma) and bounds; drag_guess starts it elsewhere than the prior.
   MlResult fit(const std::vector<Measurement>& measurements, TimeNs t_ref,
-               const std::optional<Vector6d>& initial_guess = std::nullopt) const;
+               const std::optional<Vector6d>& initial_guess = std::nullopt,
+               const std::optional<double>& drag_guess = std::nullopt) const;
 
   /// Closed-form start: weighted linear least squares of p0 + v t (- g t^2 / 2 e_z for flight models) through
   /// the back-projected points, each weighted by its covariance G R_k G^T. None with < 2 measurements.

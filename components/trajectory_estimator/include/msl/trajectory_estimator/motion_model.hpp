@@ -21,6 +21,17 @@ class MotionModel {
   /// Drag constant k = 0.5 rho Cd A / m [1/m] (acceleration = -k |v| v).
   double drag_constant() const;
 
+  /// Drag coefficient the 6-state propagation uses (physics().drag_coefficient).
+  double drag_coefficient() const { return physics_.drag_coefficient; }
+  /// The same model with another drag coefficient.
+  MotionModel with_drag_coefficient(double cd) const;
+  /// Is Cd a state of the flight estimators (drag model and physics().estimate_drag_coefficient)?
+  bool estimates_drag() const;
+
+  /// State after dt_s of the flight state x = [p; v; cd], the drag coefficient taken from x[6]; optional
+  /// 6x7 Jacobian d(out)/dx (the cd column is zero for the ballistic model).
+  Vector6d propagate_flight(const Vector7d& x, double dt_s, Eigen::Matrix<double, 6, 7>* jacobian) const;
+
   /// State after dt_s seconds (dt may be negative). No bounce handling: a flight segment.
   Vector6d propagate(const Vector6d& x, double dt_s) const;
   /// Same, with the 6x6 state transition Jacobian d(out)/dx (closed form for ballistic, autodiff otherwise).

@@ -1,22 +1,26 @@
 // Multi-target manager (paper section 3.1): owns ball tracks, associates each frame's candidates, runs the ML
 // fit then the EKF per track, rejects false positives, and predicts impact / goal crossing / apex. DDS-free:
-// the node converts messages to these types and calls process_frame (or predict/associate/update/prune) with
-// image stamps.
+// the node converts messages to these types and calls process_frame with image stamps. Its parts are units of
+// their own: association.hpp (innovation, gates, assignment), rejection.hpp (false-positive tests), the fits
+// (ml_estimator.hpp, ekf.hpp); this class is the lifecycle, and reports it as events.
 #pragma once
 
 #include <cstdint>
 #include <deque>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "msl/geometry/camera_model.hpp"
 #include "msl/geometry/pose.hpp"
 #include "msl/geometry/pose_history.hpp"
+#include "msl/trajectory_estimator/association.hpp"
 #include "msl/trajectory_estimator/ekf.hpp"
 #include "msl/trajectory_estimator/measurement.hpp"
 #include "msl/trajectory_estimator/ml_estimator.hpp"
 #include "msl/trajectory_estimator/params.hpp"
 #include "msl/trajectory_estimator/predictions.hpp"
+#include "msl/trajectory_estimator/rejection.hpp"
 #include "msl/trajectory_estimator/types.hpp"
 
 namespace msl::trajectory_estimator {
@@ -25,12 +29,31 @@ namespace msl::trajectory_estimator {
 enum class TrackPhase { kTentative, kMl, kEkf, kLost };
 /// Motion of the current segment.
 enum class TrackMotion { kAerial, kRolling };
-/// Why a track was rejected as a false positive.
-enum class RejectReason { kNone, kOutsideField, kStatic, kMovesWithCamera, kNotBallistic };
+/// What happened to a track (its life, for diagnostics and the report).
+enum class TrackEventKind {
+  kCreated,    ///< from an unassigned candidate
+  kConfirmed,  ///< first usable ML fit: tentative -> ml
+  kEkf,        ///< hand-off to the EKF (detail: "fit" or "last usable fit after <reason>")
+  kSegment,    ///< new flight segment (detail: bounce | nis | ml_failures)
+  kRejected,   ///< false positive (detail: the test; value and limit)
+  kLost,       ///< no update for max_age_s
+  kRemoved,    ///< forgotten (detail: timeout | lost | budget | clutter_limit)
+};
 
 const char* to_string(TrackPhase phase);
 const char* to_string(TrackMotion motion);
-const char* to_string(RejectReason reason);
+const char* to_string(TrackEventKind kind);
+
+/// One lifecycle event of a track.
+struct TrackEvent {
+  TimeNs stamp = 0;
+  std::uint32_t id = 0;
+  TrackEventKind kind = TrackEventKind::kCreated;
+  std::string detail;    ///< reason or test name (snake_case), empty when the kind says it all
+  double value = 0.0;    ///< the deciding value (rejections: the test's value), else 0
+  double limit = 0.0;    ///< the test's limit
+  int measurements = 0;  ///< the track's measurements at the event
+};
 
 /// Counters (diagnostics as data); per frame in FrameOutput, cumulative in TrackManager::counters().
 struct ManagerCounters {
@@ -56,6 +79,13 @@ struct ManagerCounters {
   std::uint64_t tracks_pruned = 0;
   std::uint64_t ml_fits = 0;
   std::uint64_t ml_fits_unusable = 0;
+  std::uint64_t ml_unusable_solver = 0;      ///< Ceres found no usable solution
+  std::uint64_t ml_unusable_cost = 0;        ///< chi2 above its quantile (not this motion model)
+  std::uint64_t ml_unusable_covariance = 0;  ///< consistent but not yet observed well (sigma limits): waits
+  std::uint64_t ml_first_dropped = 0;        ///< an inconsistent segment's first measurement dropped
+  std::uint64_t ekf_from_last_fit = 0;       ///< hand-off from the last usable fit after a failed refit
+  std::uint64_t tracks_evicted_budget = 0;   ///< an unfitted track removed to make room for a new one
+  std::uint64_t clutter_forgotten = 0;       ///< rejected tracks dropped beyond max_clutter
   std::uint64_t ekf_updates = 0;
   std::uint64_t ekf_gated = 0;             ///< associated but NIS above the EKF gate
   std::uint64_t segments_from_nis = 0;     ///< new segment after repeated large NIS (kick, collision)
@@ -79,7 +109,11 @@ struct TrackOutput {
   std::optional<ImpactPrediction> impact;
   std::optional<GoalCrossing> goal_crossing;
   std::optional<ApexPrediction> apex;
-  double confidence = 0.0;  ///< 0..1: phase weight x fraction of recent NIS inside the 95% bound
+  double confidence = 0.0;              ///< 0..1: phase weight x fraction of recent NIS inside the 95% bound
+  double drag_coefficient = 0.0;        ///< Cd of the flight (estimated or the prior; 0 ballistic)
+  double drag_coefficient_sigma = 0.0;  ///< its 1-sigma (0 when not estimated)
+  /// The fit's initial state at its reference time (paper 3.5: the EKF state, or the ML fit's) [m, m/s].
+  StateEstimate initial;
 };
 
 /// Output of one frame.
@@ -87,6 +121,7 @@ struct FrameOutput {
   TimeNs stamp = 0;
   bool processed = false;           ///< false if the frame was dropped (see counters)
   std::vector<TrackOutput> tracks;  ///< ml / ekf tracks, and tracks that became lost in this frame
+  std::vector<TrackEvent> events;   ///< lifecycle events of this frame
   ManagerCounters counters;         ///< this frame only
 };
 
@@ -99,30 +134,21 @@ class TrackManager {
   /// stamp (none: frame dropped and counted).
   FrameOutput process_frame(TimeNs stamp, const std::optional<geometry::Pose3>& camera_pose,
                             const geometry::PinholeCamera& camera,
-                            const std::vector<BallCandidate>& candidates);
+                            const std::vector<BallCandidate>& candidates, double camera_yaw_rate_radps = 0.0);
   /// Same, with the camera pose looked up in a pose history at the image stamp.
   FrameOutput process_frame(TimeNs stamp, const geometry::PoseHistory& camera_poses,
                             const geometry::PinholeCamera& camera,
                             const std::vector<BallCandidate>& candidates);
-
-  // The four steps, for callers that need them separately (process_frame calls them in this order).
-  /// Converts candidates to measurements (bounded, bad ones counted) and predicts every track at stamp.
-  void predict(TimeNs stamp, const geometry::Pose3& camera_pose, const geometry::PinholeCamera& camera,
-               const std::vector<BallCandidate>& candidates, ManagerCounters* counters);
-  /// Gated global assignment of the predicted measurements to tracks (Hungarian). Returns per measurement the
-  /// track index or -1.
-  std::vector<int> associate(ManagerCounters* counters);
-  /// Applies associated measurements (ML fits, EKF updates, rejections, segments) and starts new tracks.
-  void update(const std::vector<int>& assignment, ManagerCounters* counters);
-  /// Ages tracks (tentative timeout, lost, removal); returns ids that became lost in this frame.
-  std::vector<std::uint32_t> prune(TimeNs stamp, ManagerCounters* counters);
 
   /// Outputs of the live tracks at stamp (also tracks listed in lost_ids).
   std::vector<TrackOutput> outputs(TimeNs stamp, const std::vector<std::uint32_t>& lost_ids) const;
 
   const ManagerCounters& counters() const { return counters_; }
   const EstimatorParams& params() const { return params_; }
+  /// Every track held, clutter included.
   std::size_t track_count() const { return tracks_.size(); }
+  /// Tracks that count against max_tracks (not rejected).
+  std::size_t live_track_count() const;
   void reset();
 
  private:
@@ -130,12 +156,14 @@ class TrackManager {
     std::uint32_t id = 0;
     TrackPhase phase = TrackPhase::kTentative;
     TrackMotion motion = TrackMotion::kAerial;
-    RejectReason rejected = RejectReason::kNone;
+    Rejection rejected;
     int segment = 0;
     std::vector<Measurement> segment_measurements;
-    std::deque<Measurement> recent;        // last few, any segment (tentative gating, re-segmentation)
+    std::deque<Measurement> recent;        // last few, any segment (unfitted gating, re-segmentation)
     geometry::Pose3 segment_start_camera;  // camera pose at the segment's first measurement
-    std::optional<MlResult> ml;
+    std::optional<MlResult> ml;            // last usable fit of the segment
+    TimeNs ml_last_stamp = 0;              // stamp of the last measurement that fit used
+    std::optional<MlResult> pending;       // consistent flight fit not yet usable: predicts, coasts
     int ml_failures = 0;
     std::optional<TrajectoryEkf> ekf;
     MotionModel model;
@@ -145,25 +173,38 @@ class TrackManager {
     int total_measurements = 0;
     int consecutive_high_nis = 0;
     double last_nis = 0.0;
-    bool updated_this_frame = false;
     bool confirmed = false;
+    bool evicted = false;
     std::deque<double> recent_nis;
-    // Per-frame prediction (set by predict()).
-    bool has_prediction = false;
-    Eigen::Vector3d predicted_z = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d predicted_cov = Eigen::Matrix3d::Zero();
+    bool is_clutter() const { return static_cast<bool>(rejected); }
   };
 
-  void predict_track(Track& t) const;
-  void update_track(Track& t, const Measurement& m, ManagerCounters* counters);
-  void try_ml(Track& t, ManagerCounters* counters);
-  bool check_rejection(Track& t, ManagerCounters* counters);
-  void start_ekf(Track& t);
-  void maybe_bounce(Track& t, TimeNs stamp, ManagerCounters* counters);
-  void new_segment_from_recent(Track& t, int count);
+  /// One frame's inputs: stamp, camera pose and the candidates' measurements.
+  struct Frame {
+    TimeNs stamp = 0;
+    geometry::Pose3 pose;
+    std::vector<Measurement> measurements;
+  };
+
+  // The steps of a frame (process_frame calls them in this order); no per-frame state is kept in members.
+  Frame measure(TimeNs stamp, const geometry::Pose3& pose, const geometry::PinholeCamera& camera,
+                const std::vector<BallCandidate>& candidates, double yaw_rate, FrameOutput* out) const;
+  std::vector<TrackPrediction> predict(const Frame& frame, FrameOutput* out);
+  std::vector<int> associate(const Frame& frame, const std::vector<TrackPrediction>& predictions) const;
+  void update(const Frame& frame, const std::vector<int>& assignment, FrameOutput* out);
+  std::vector<std::uint32_t> prune(TimeNs stamp, FrameOutput* out);
+
+  void update_track(Track& t, const Measurement& m, const Frame& frame, FrameOutput* out);
+  void try_ml(Track& t, const Frame& frame, FrameOutput* out);
+  void reject(Track& t, const Rejection& r, TimeNs stamp, FrameOutput* out);
+  void start_ekf(Track& t, TimeNs stamp, const std::string& why, FrameOutput* out);
+  void maybe_bounce(Track& t, TimeNs stamp, FrameOutput* out);
+  void new_segment_from_recent(Track& t, int count, const geometry::Pose3& pose, TimeNs stamp,
+                               const char* why, FrameOutput* out);
+  std::optional<std::size_t> eviction_candidate(TimeNs stamp) const;
   StateEstimate track_estimate(const Track& t, TimeNs stamp) const;
-  double tentative_cost(const Track& t, const Measurement& m) const;
-  double static_cost(const Track& t, const Measurement& m) const;
+  void event(FrameOutput* out, TimeNs stamp, const Track& t, TrackEventKind kind, std::string detail = {},
+             double value = 0.0, double limit = 0.0) const;
 
   EstimatorParams params_;
   MlEstimator ml_flight_;
@@ -173,15 +214,10 @@ class TrackManager {
   double association_gate_ = 0.0;
   double segment_nis_threshold_ = 0.0;
   double nis_95_ = 0.0;
-  double static_speed_chi2_ = 0.0;
   std::vector<Track> tracks_;
   std::uint32_t next_id_ = 1;
   std::optional<TimeNs> last_stamp_;
   ManagerCounters counters_;
-  // Current frame.
-  TimeNs frame_stamp_ = 0;
-  geometry::Pose3 frame_pose_;
-  std::vector<Measurement> frame_measurements_;
 };
 
 }  // namespace msl::trajectory_estimator

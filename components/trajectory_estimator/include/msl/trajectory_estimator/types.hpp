@@ -2,6 +2,8 @@
 // goal, z up). Ball states are [x, y, z, vx, vy, vz] of the ball centre in world [m, m/s].
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 
 #include "msl/common/time.hpp"
@@ -10,6 +12,9 @@ namespace msl::trajectory_estimator {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
+/// Flight state with the drag coefficient: [x, y, z, vx, vy, vz, cd] (cd dimensionless).
+using Vector7d = Eigen::Matrix<double, 7, 1>;
+using Matrix7d = Eigen::Matrix<double, 7, 7>;
 
 /// One ball candidate of the detector in the distorted image.
 struct BallCandidate {
@@ -32,6 +37,8 @@ struct Measurement {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();            ///< back-projected ball centre in world [m]
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();            ///< distorted candidate centre [px]
   double radius_px = 0.0;                                     ///< candidate radius [px]
+  double stamp_sigma_s =
+      0.0;  ///< 1-sigma of the stamp against the true exposure time [s] (see stamp_covariance)
 };
 
 /// A state estimate at a time: mean and covariance (same units as the state, row/col order x,y,z,vx,vy,vz).
@@ -39,6 +46,24 @@ struct StateEstimate {
   TimeNs stamp = 0;
   Vector6d state = Vector6d::Zero();
   Matrix6d covariance = Matrix6d::Identity();
+};
+
+/// A flight estimate: state [p; v; cd] at a time and its 7x7 covariance. A drag coefficient that is not
+/// estimated (ballistic model, or drag with a known Cd) has zero variance and no correlation.
+struct FlightEstimate {
+  TimeNs stamp = 0;
+  Vector7d state = Vector7d::Zero();
+  Matrix7d covariance = Matrix7d::Identity();
+  /// Position/velocity part (the marginal: cd's uncertainty is in the correlations, not added here).
+  StateEstimate kinematic() const {
+    StateEstimate e;
+    e.stamp = stamp;
+    e.state = state.head<6>();
+    e.covariance = covariance.topLeftCorner<6, 6>();
+    return e;
+  }
+  double drag_coefficient() const { return state[6]; }
+  double drag_coefficient_sigma() const { return covariance(6, 6) > 0.0 ? std::sqrt(covariance(6, 6)) : 0.0; }
 };
 
 }  // namespace msl::trajectory_estimator
