@@ -1,6 +1,7 @@
-// msl_landing_crlb SCENARIO [--frames N] [--centre-sigma PX] [--radius-sigma PX]
+// msl_landing_crlb SCENARIO [--frames N] [--centre-sigma PX] [--radius-sigma PX] [--known-cd]
 // Prints, per kick of a scenario, the Cramer-Rao bound of the landing point predicted from the first N
-// frames after the kick (true trajectory, true camera poses, the scenario's physics as the motion model).
+// frames after the kick (true trajectory, true camera poses, the scenario's physics as the motion model;
+// the drag coefficient unknown with the estimator's prior, as the estimator has it, unless --known-cd).
 // The end-to-end tests compare the live estimator with 2x this bound. Exit 0, 1 bad scenario, 2 bad usage.
 #include <cstdio>
 #include <cstdlib>
@@ -16,7 +17,8 @@ const char* kUsage =
     "usage: msl_landing_crlb SCENARIO.yaml [--frames N] [--centre-sigma PX] [--radius-sigma PX]\n"
     "  --frames        frames after the kick the bound uses (default 10)\n"
     "  --centre-sigma  pixel noise of the circle centre (default 0.1 px: the detector's measured error)\n"
-    "  --radius-sigma  pixel noise of the circle radius (default 0.1 px)\n";
+    "  --radius-sigma  pixel noise of the circle radius (default 0.1 px)\n"
+    "  --known-cd      the bound with the drag coefficient known (default: unknown, with the estimator's prior)\n";
 
 bool parse_number(const char* s, double* out) {
   char* end = nullptr;
@@ -31,6 +33,7 @@ int main(int argc, char** argv) {
   namespace te = msl::trajectory_estimator;
   std::string path;
   double frames = 10, centre_sigma = 0.1, radius_sigma = 0.1;
+  bool known_cd = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     double* target = a == "--frames"         ? &frames
@@ -42,6 +45,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "msl_landing_crlb: %s needs a positive number\n%s", a.c_str(), kUsage);
         return 2;
       }
+    } else if (a == "--known-cd") {
+      known_cd = true;
     } else if (a == "--help" || a == "-h") {
       std::fputs(kUsage, stdout);
       return 0;
@@ -68,6 +73,11 @@ int main(int argc, char** argv) {
     params.physics.air_density_kgpm3 = s.physics.air_density_kgpm3;
     params.physics.ball_mass_kg = s.physics.ball_mass_kg;
     params.physics.ball_radius_m = s.ball.radius_m;
+    params.physics.estimate_drag_coefficient = !known_cd;  // the estimator's default: Cd unknown, with its prior
+    // The true noise of the frames: the pixel sigmas given, exact stamps (the renderer's); not the estimator's
+    // conservative floors.
+    params.measurement.radius_sigma_fraction = 0.0;
+    params.measurement.stamp_sigma_s = 0.0;
     int kick_number = 0;
     for (const sc::Kick& kick : s.kicks) {
       ++kick_number;
@@ -99,10 +109,11 @@ int main(int argc, char** argv) {
       std::printf(
           "kick %d at %.3f s: %d frames after the kick, %d measurements, landing (%.2f, %.2f) m, CRLB "
           "landing "
-          "sigma %.4f m (x %.4f, y %.4f)\ncrlb_landing_sigma_m %d %.6f\n",
+          "sigma %.4f m (x %.4f, y %.4f), Cd sigma %.4f%s\ncrlb_landing_sigma_m %d %.6f\n",
           kick_number, kick.time_s, after, bound->measurements, bound->landing.x(), bound->landing.y(),
           bound->landing_sigma_m, std::sqrt(bound->landing_covariance(0, 0)),
-          std::sqrt(bound->landing_covariance(1, 1)), kick_number, bound->landing_sigma_m);
+          std::sqrt(bound->landing_covariance(1, 1)), bound->drag_coefficient_sigma, known_cd ? " (Cd known)" : "",
+          kick_number, bound->landing_sigma_m);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "msl_landing_crlb: %s\n", e.what());

@@ -7,11 +7,23 @@
 
 #include "msl/trajectory_estimator/measurement.hpp"
 #include "msl/trajectory_estimator/motion_model.hpp"
-#include "msl/trajectory_estimator/predictions.hpp"
 
 namespace msl::evaluation {
 
 namespace te = msl::trajectory_estimator;
+
+namespace {
+
+// First floor contact (x, y) of the flight state x = [p; v; cd], or none.
+std::optional<Eigen::Vector2d> landing_of(const te::MotionModel& model, const te::Vector7d& x) {
+  const te::MotionModel m = model.type() == te::MotionModelType::kDrag ? model.with_drag_coefficient(x[6]) : model;
+  const te::Vector6d s = x.head<6>();
+  const auto t = m.time_to_floor(s, 10.0);
+  if (!t) return std::nullopt;
+  return m.propagate(s, *t).head<2>();
+}
+
+}  // namespace
 
 std::optional<LandingCrlb> landing_crlb(const std::vector<CrlbFrame>& frames,
                                         const te::Vector6d& state_at_first,
@@ -20,8 +32,14 @@ std::optional<LandingCrlb> landing_crlb(const std::vector<CrlbFrame>& frames,
                                         double radius_sigma_px) {
   if (frames.size() < 3) return std::nullopt;
   const te::MotionModel model(params.motion_model, params.physics);
+  const bool with_cd = model.estimates_drag();
+  const int np = with_cd ? 7 : 6;
+  te::Vector7d x0;
+  x0 << state_at_first, (params.motion_model == te::MotionModelType::kDrag ? params.physics.drag_coefficient : 0.0);
   const TimeNs t0 = frames.front().stamp;
-  te::Matrix6d information = te::Matrix6d::Zero();
+  Eigen::MatrixXd information = Eigen::MatrixXd::Zero(np, np);
+  // Cd unknown: what the estimator knows of it beforehand is its prior.
+  if (with_cd) information(6, 6) = 1.0 / (params.physics.drag_coefficient_sigma * params.physics.drag_coefficient_sigma);
   LandingCrlb out;
   for (const CrlbFrame& f : frames) {
     te::BallCandidate c;
@@ -30,31 +48,41 @@ std::optional<LandingCrlb> landing_crlb(const std::vector<CrlbFrame>& frames,
     c.radius_px = f.radius_px;
     c.sigma_center_px = centre_sigma_px;
     c.sigma_radius_px = radius_sigma_px;
-    const te::MeasurementResult r = te::make_measurement(c, f.stamp, camera, f.camera_pose,
-                                                         params.measurement, params.physics.ball_radius_m);
+    const te::MeasurementResult r = te::make_measurement(c, f.stamp, camera, f.camera_pose, params.measurement,
+                                                         params.physics.ball_radius_m);
     if (!r.measurement) continue;
-    te::Matrix6d phi;
-    const te::Vector6d x = model.propagate(state_at_first, to_seconds(f.stamp - t0), &phi);
+    Eigen::Matrix<double, 6, 7> phi;
+    const te::Vector6d x = model.propagate_flight(x0, to_seconds(f.stamp - t0), &phi);
     // The bound is about the true trajectory: linearise at the true position, not at the noisy measurement.
-    const Eigen::Matrix<double, 3, 6> h =
+    const Eigen::Matrix<double, 3, 7> h =
         te::measurement_jacobian(x.head<3>(), r.measurement->camera_position) * phi.topRows<3>();
-    information += h.transpose() * r.measurement->covariance.ldlt().solve(h);
+    const Eigen::MatrixXd hn = h.leftCols(np);
+    information += hn.transpose() * r.measurement->covariance.ldlt().solve(hn);
     ++out.measurements;
   }
   if (out.measurements < 3) return std::nullopt;
-  const Eigen::SelfAdjointEigenSolver<te::Matrix6d> eig(information);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(information);
   if (eig.info() != Eigen::Success || !(eig.eigenvalues().minCoeff() > 1e-12 * eig.eigenvalues().maxCoeff()))
     return std::nullopt;
-  out.state_covariance = information.inverse();
-  te::StateEstimate e;
-  e.stamp = t0;
-  e.state = state_at_first;
-  e.covariance = out.state_covariance;
-  const auto impact = te::predict_floor_impact(e, model, 10.0);
-  if (!impact) return std::nullopt;
-  out.landing = impact->point;
-  out.landing_covariance = impact->covariance;
-  out.landing_sigma_m = std::sqrt(impact->covariance.trace());
+  const Eigen::MatrixXd cov = information.inverse();
+  out.state_covariance = cov.topLeftCorner<6, 6>();
+  out.drag_coefficient_sigma = with_cd ? std::sqrt(cov(6, 6)) : 0.0;
+  const auto landing = landing_of(model, x0);
+  if (!landing) return std::nullopt;
+  // d(landing)/d(state, cd) by central differences through the motion model.
+  Eigen::MatrixXd jac(2, np);
+  for (int i = 0; i < np; ++i) {
+    const double step = 1e-5 * std::max(1.0, std::abs(x0[i]));
+    te::Vector7d xp = x0, xm = x0;
+    xp[i] += step;
+    xm[i] -= step;
+    const auto lp = landing_of(model, xp), lm = landing_of(model, xm);
+    if (!lp || !lm) return std::nullopt;
+    jac.col(i) = (*lp - *lm) / (2.0 * step);
+  }
+  out.landing = *landing;
+  out.landing_covariance = jac * cov * jac.transpose();
+  out.landing_sigma_m = std::sqrt(out.landing_covariance.trace());
   return out;
 }
 

@@ -51,11 +51,11 @@ msl_msgs::msg::BallTrack to_msg(const TrackOutput& t) {
   m.phase(phase_code(t.phase));
   m.motion(t.motion == TrackMotion::kRolling ? msl_msgs::msg::BallTrack_Constants::MOTION_ROLLING
                                              : msl_msgs::msg::BallTrack_Constants::MOTION_AERIAL);
-  // The reference of the published state is the image stamp itself.
-  m.reference_time(runtime::to_ros_time(t.estimate.stamp));
+  // Paper 3.5: the filter's state is the initial position and velocity at the fit's reference time.
+  m.reference_time(runtime::to_ros_time(t.initial.stamp));
   for (int i = 0; i < 6; ++i) {
-    m.initial_state()[i] = t.estimate.state[i];
-    for (int j = 0; j < 6; ++j) m.initial_covariance()[6 * i + j] = t.estimate.covariance(i, j);
+    m.initial_state()[i] = t.initial.state[i];
+    for (int j = 0; j < 6; ++j) m.initial_covariance()[6 * i + j] = t.initial.covariance(i, j);
   }
   m.position(point(t.estimate.state[0], t.estimate.state[1], t.estimate.state[2]));
   m.velocity().x(t.estimate.state[3]);
@@ -78,8 +78,11 @@ msl_msgs::msg::BallTrack to_msg(const TrackOutput& t) {
     m.goal_crossing_time(runtime::to_ros_time(t.goal_crossing->stamp));
     for (int i = 0; i < 4; ++i) m.goal_crossing_covariance()[i] = t.goal_crossing->covariance(i / 2, i % 2);
   }
-  m.apex_height(t.apex ? t.apex->point.z() : t.estimate.state[2]);
+  m.has_apex(t.apex.has_value());
+  m.apex_height(t.apex ? t.apex->point.z() : 0.0);
   m.confidence(t.confidence);
+  m.drag_coefficient(t.drag_coefficient);
+  m.drag_coefficient_sigma(t.drag_coefficient_sigma);
   return m;
 }
 

@@ -697,6 +697,7 @@ std::vector<TrackOutput> TrackManager::outputs(TimeNs stamp,
     o.updated = updated;
     o.nis = (t.phase == TrackPhase::kEkf && updated) ? t.last_nis : 0.0;
     o.ml_normalized_cost = t.ml ? t.ml->normalized_cost : 0.0;
+    o.initial = o.estimate;
     if (t.ekf) {
       o.drag_coefficient = t.ekf->drag_coefficient();
       o.drag_coefficient_sigma = t.ekf->drag_coefficient_sigma();

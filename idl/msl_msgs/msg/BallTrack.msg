@@ -13,8 +13,8 @@ uint8 MOTION_ROLLING=1    # on the ground
 uint32 id                                   # track id, unique while the estimator runs
 uint8 phase                                 # PHASE_*
 uint8 motion                                # MOTION_*
-builtin_interfaces/Time reference_time      # time at which initial_state holds
-float64[6] initial_state                    # x0, y0, z0 [m], vx, vy, vz [m/s] at reference_time, world
+builtin_interfaces/Time reference_time      # time at which initial_state holds: the fit's reference (first measurement, or last bounce)
+float64[6] initial_state                    # x0, y0, z0 [m], vx, vy, vz [m/s] at reference_time, world: the ML fit / EKF state (paper 3.5)
 float64[36] initial_covariance              # 6x6 row-major covariance of initial_state
 geometry_msgs/Point position                # [m] at header.stamp of the array, world
 geometry_msgs/Vector3 velocity              # [m/s] at header.stamp of the array, world
@@ -30,5 +30,8 @@ float64 goal_crossing_y                     # [m] world y where the ball crosses
 float64 goal_crossing_z                     # [m] world z (height) at the crossing
 builtin_interfaces/Time goal_crossing_time  # predicted crossing time
 float64[4] goal_crossing_covariance         # [m^2] 2x2 row-major covariance of (y, z)
+bool has_apex                               # apex_height valid: the ball is still rising
 float64 apex_height                         # [m] predicted maximum height of the flight, world z
 float64 confidence                          # [0..1] that this track is the real ball
+float64 drag_coefficient                    # [-] Cd of the flight: estimated with the trajectory, else the prior (0: drag-free model)
+float64 drag_coefficient_sigma              # [-] 1-sigma of drag_coefficient (0: not estimated)

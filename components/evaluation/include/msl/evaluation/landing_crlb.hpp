@@ -29,11 +29,15 @@ struct LandingCrlb {
   Eigen::Vector2d landing = Eigen::Vector2d::Zero();  ///< true first floor contact (x, y) [m]
   Eigen::Matrix2d landing_covariance = Eigen::Matrix2d::Zero();
   double landing_sigma_m = 0.0;  ///< sqrt(trace): RMS of the landing-point error at the bound [m]
+  double drag_coefficient_sigma = 0.0;  ///< bound on Cd when it is estimated (prior included), else 0
 };
 
 /// Bound from the frames (at least 3) for the true state at frames.front().stamp, with centre and radius
-/// noise sigmas [px], the measurement model of make_measurement and the motion model of `params`. None if
-/// the information matrix is singular or the model predicts no floor contact.
+/// noise sigmas [px], the measurement model of make_measurement and the motion model of `params`. With the
+/// drag model and estimate_drag_coefficient the drag coefficient is a 7th unknown whose prior
+/// (drag_coefficient_sigma) is the only information beyond the frames, as in the estimator; the landing
+/// covariance then carries Cd's uncertainty. None if the information matrix is singular or the model
+/// predicts no floor contact.
 std::optional<LandingCrlb> landing_crlb(const std::vector<CrlbFrame>& frames,
                                         const trajectory_estimator::Vector6d& state_at_first,
                                         const geometry::PinholeCamera& camera,
