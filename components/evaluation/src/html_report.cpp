@@ -610,6 +610,42 @@ std::string html_report(const RunResult& run, const Metrics& m, const ReportOpti
     html << nis.svg();
   }
   html << "</div>\n";
+  // Every track's life: confirmed ones in full, the rest counted by how they ended and listed below.
+  {
+    const TimeNs t0 = run.frames.empty() ? 0 : run.frames.front().stamp;
+    const auto life_row = [&](const TrackLife& l) {
+      std::ostringstream r;
+      r << "<tr><td>" << l.id << "</td><td>" << fmt(to_seconds(l.created - t0)) << "</td><td>";
+      for (std::size_t e = 0; e < l.events.size(); ++e)
+        r << (e ? "<br>" : "") << fmt(to_seconds(l.events[e].stamp - t0))
+          << " s: " << esc(describe(l.events[e])) << " [" << l.events[e].measurements << " meas.]";
+      r << "</td><td>" << esc(l.end) << "</td></tr>\n";
+      return r.str();
+    };
+    const char* head = "<table><tr><th>track</th><th>created [s]</th><th>life</th><th>ended</th></tr>\n";
+    html << "<h2>Track lives</h2>\n" << head;
+    std::map<std::string, int> others;
+    std::string rest;
+    for (const TrackLife& l : m.lives) {
+      if (l.confirmed) {
+        html << life_row(l);
+      } else {
+        std::string why = l.end.substr(0, l.end.find(" ("));
+        why = why.substr(0, why.find(" after"));
+        ++others[why];
+        rest += life_row(l);
+      }
+    }
+    html << "</table>\n<p>Never confirmed: ";
+    bool first = true;
+    for (const auto& [why, n] : others) {
+      html << (first ? "" : ", ") << n << " " << esc(why);
+      first = false;
+    }
+    if (others.empty()) html << "none";
+    html << ".</p>\n<details><summary>every unconfirmed track</summary>\n"
+         << head << rest << "</table></details>\n";
+  }
   if (m.has_truth) html << "<h2>msl_sim_report table</h2>\n<pre>" << esc(m.table) << "</pre>\n";
   html << "<p id=\"js-status\" data-errors=\"0\">js: not run</p>\n<script>\n(function () {\n"
           "  var s = document.getElementById('js-status');\n"

@@ -185,7 +185,53 @@ Metrics compute_metrics(const RunResult& run, double match_radius_m) {
   m.nis_all = nis_stats(all);
   m.nis_ball = nis_stats(ball);
   m.table = evaluator.report(true);
+  m.lives = track_lives(run);
   return m;
+}
+
+std::string describe(const te::TrackEvent& e) {
+  std::string s = te::to_string(e.kind);
+  if (!e.detail.empty()) s += " " + e.detail;
+  if (e.kind == te::TrackEventKind::kRejected) {
+    char b[96];
+    std::snprintf(b, sizeof b, " (value %.4g, limit %.4g)", e.value, e.limit);
+    s += b;
+  } else if (e.kind == te::TrackEventKind::kLost || e.kind == te::TrackEventKind::kRemoved) {
+    char b[64];
+    std::snprintf(b, sizeof b, " after %.2f s without update", e.value);
+    if (e.value > 0.0) s += b;
+  }
+  return s;
+}
+
+std::vector<TrackLife> track_lives(const RunResult& run) {
+  std::map<std::uint32_t, TrackLife> lives;
+  for (const te::TrackEvent& e : run.events) {
+    TrackLife& l = lives[e.id];
+    if (l.events.empty()) {
+      l.id = e.id;
+      l.created = e.stamp;
+    }
+    l.events.push_back(e);
+    if (e.kind == te::TrackEventKind::kConfirmed) l.confirmed = true;
+  }
+  std::vector<TrackLife> out;
+  for (auto& [id, l] : lives) {
+    // What ended it: the first rejection or loss, else its removal; a track still held at the end is open.
+    for (const te::TrackEvent& e : l.events) {
+      if (e.kind == te::TrackEventKind::kRejected || e.kind == te::TrackEventKind::kLost) {
+        l.end = describe(e);
+        break;
+      }
+    }
+    if (l.end.empty()) {
+      for (const te::TrackEvent& e : l.events)
+        if (e.kind == te::TrackEventKind::kRemoved) l.end = describe(e);
+    }
+    if (l.end.empty()) l.end = "open at the end of the data";
+    out.push_back(std::move(l));
+  }
+  return out;
 }
 
 void write_tracks_csv(std::ostream& out, const RunResult& run) {
@@ -275,8 +321,34 @@ std::string metrics_json(const Metrics& m, const RunResult& run) {
     << ", \"tracks_rejected_static\": " << c.tracks_rejected_static
     << ", \"tracks_rejected_moves_with_camera\": " << c.tracks_rejected_moves_with_camera
     << ", \"tracks_rejected_not_ballistic\": " << c.tracks_rejected_not_ballistic
-    << ", \"ml_fits\": " << c.ml_fits << ", \"ekf_updates\": " << c.ekf_updates
-    << ", \"ekf_gated\": " << c.ekf_gated << "},\n";
+    << ", \"tracks_not_created_limit\": " << c.tracks_not_created_limit
+    << ", \"tracks_evicted_budget\": " << c.tracks_evicted_budget
+    << ", \"clutter_forgotten\": " << c.clutter_forgotten << ", \"tracks_lost\": " << c.tracks_lost
+    << ", \"ml_fits\": " << c.ml_fits << ", \"ml_fits_unusable\": " << c.ml_fits_unusable
+    << ", \"ml_unusable_solver\": " << c.ml_unusable_solver
+    << ", \"ml_unusable_cost\": " << c.ml_unusable_cost
+    << ", \"ml_unusable_covariance\": " << c.ml_unusable_covariance
+    << ", \"ml_first_dropped\": " << c.ml_first_dropped << ", \"ekf_from_last_fit\": " << c.ekf_from_last_fit
+    << ", \"ekf_updates\": " << c.ekf_updates << ", \"ekf_gated\": " << c.ekf_gated
+    << ", \"segments_from_nis\": " << c.segments_from_nis
+    << ", \"segments_from_bounce\": " << c.segments_from_bounce << "},\n";
+  o << "  \"track_lives\": [";
+  for (std::size_t k = 0; k < m.lives.size(); ++k) {
+    const TrackLife& l = m.lives[k];
+    o << (k ? ",\n    " : "\n    ") << "{\"id\": " << l.id
+      << ", \"created_s\": " << num(to_seconds(l.created - t0))
+      << ", \"confirmed\": " << (l.confirmed ? "true" : "false") << ", \"end\": " << quoted(l.end)
+      << ", \"events\": [";
+    for (std::size_t e = 0; e < l.events.size(); ++e) {
+      const te::TrackEvent& ev = l.events[e];
+      o << (e ? ", " : "") << "{\"t_s\": " << num(to_seconds(ev.stamp - t0))
+        << ", \"kind\": " << quoted(te::to_string(ev.kind)) << ", \"detail\": " << quoted(ev.detail)
+        << ", \"value\": " << num(ev.value) << ", \"limit\": " << num(ev.limit)
+        << ", \"measurements\": " << ev.measurements << "}";
+    }
+    o << "]}";
+  }
+  o << (m.lives.empty() ? "],\n" : "\n  ],\n");
   const nav_fuser::NavDiagnostics& n = run.nav;
   o << "  \"nav_fuser\": {\"imu_fused\": " << n.imu_fused << ", \"joints_fused\": " << n.joints_fused
     << ", \"wheel_gated\": " << n.wheel_gated << ", \"rejected_out_of_order\": " << n.rejected_out_of_order

@@ -279,6 +279,7 @@ RunResult run_dataset(const std::string& root, const OfflineConfig& config) {
     const trajectory_estimator::FrameOutput out =
         manager.process_frame(frame.stamp, fuser.camera_history(), camera, candidates);
     rec.processed = out.processed;
+    run.events.insert(run.events.end(), out.events.begin(), out.events.end());
     rec.tracks = out.tracks;
     run.frames.push_back(std::move(rec));
   }

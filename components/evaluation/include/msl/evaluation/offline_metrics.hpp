@@ -59,6 +59,19 @@ struct TrackSummary {
   bool ball = false;          ///< followed a flight, or stayed near the true ball most of its life
 };
 
+/// One track's life from its events: when it was created, what happened, why it ended.
+struct TrackLife {
+  std::uint32_t id = 0;
+  TimeNs created = 0;
+  bool confirmed = false;
+  std::vector<trajectory_estimator::TrackEvent> events;
+  std::string end;  ///< "rejected static (value 0.04, limit 3)", "lost", "removed budget", ... or "open"
+};
+/// The lives of every track of a run, by id.
+std::vector<TrackLife> track_lives(const RunResult& run);
+/// A readable line for one event: "rejected static: value 0.043 limit 3".
+std::string describe(const trajectory_estimator::TrackEvent& e);
+
 struct Metrics {
   bool has_truth = false;
   double match_radius_m = 1.0;
@@ -66,9 +79,10 @@ struct Metrics {
   std::vector<TrackSummary> confirmed_tracks;
   std::vector<std::uint32_t> false_tracks;  ///< confirmed tracks that were not the ball, whole run
   DetectionStats detection;
-  NisStats nis_all;   ///< every EKF update of every track
-  NisStats nis_ball;  ///< EKF updates of tracks that were the ball
-  std::string table;  ///< FlightEvaluator::report(): the msl_sim_report table
+  NisStats nis_all;              ///< every EKF update of every track
+  NisStats nis_ball;             ///< EKF updates of tracks that were the ball
+  std::string table;             ///< FlightEvaluator::report(): the msl_sim_report table
+  std::vector<TrackLife> lives;  ///< every track's life (created, phase changes, why it ended)
 };
 
 /// Judges a run. Truth reaches the evaluator just ahead of each frame (every sample up to the frame stamp

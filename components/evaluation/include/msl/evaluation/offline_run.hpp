@@ -94,7 +94,8 @@ struct FrameRecord {
 /// Everything the run needs (the three component configs plus the dataset's overrides, already applied).
 struct OfflineConfig {
   ball_detector::DetectorParams detector;
-  bool detector_calibrated = true;  ///< the detector fits with cam0's camera model (as the node with camera_info)
+  bool detector_calibrated =
+      true;  ///< the detector fits with cam0's camera model (as the node with camera_info)
   nav_fuser::NavFuserParams nav;
   trajectory_estimator::EstimatorParams estimator;
   /// A candidate counts as the ball when its centre is this close to the true ball's projection, or within
@@ -109,6 +110,7 @@ struct RunResult {
   std::vector<BallTruth> ball_truth;
   std::vector<RobotTruth> robot_truth;
   trajectory_estimator::ManagerCounters estimator;
+  std::vector<trajectory_estimator::TrackEvent> events;  ///< every track's lifecycle, in frame order
   nav_fuser::NavDiagnostics nav;
   std::size_t frames_unreadable = 0;  ///< images the dataset source skipped
   std::size_t imu_samples = 0, joint_samples = 0;
