@@ -6,7 +6,7 @@ use_camera_info: true        # calibrated (cone) fit once /camera/camera_info ar
 hsv: {h_min: 0, h_max: 22, s_min: 110, s_max: 255, v_min: 60, v_max: 255}
 morphology: {open_kernel_px: 3, close_kernel_px: 3}
 blob: {min_area_px: 10.0, max_area_px: 150000.0}
-max_candidates: 10
+max_candidates: 24           # best score first; a crowd in ball-coloured shirts gives 10-20
 min_score: 0.05
 fit:
   min_radius_px: 1.5

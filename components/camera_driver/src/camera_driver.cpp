@@ -266,22 +266,28 @@ class SyntheticSource : public FrameSource {
     }
   }
   ReadResult read(TimeNs, Frame* out) override {
+    while (k_ < sim_->frame_count() && sim_->frame_dropped(k_)) ++k_;  // the camera never delivers these
     if (k_ >= sim_->frame_count()) return {ReadStatus::kEnd, "scenario finished"};
     if (!frames_.empty()) {
       out->bgr = std::move(frames_[static_cast<std::size_t>(k_)]);
     } else {
       out->bgr = renderer_.render_frame(k_).bgr;
     }
-    out->stamp = t0_ + sim_->frame_time(k_);
+    out->stamp = t0_ + sim_->recorded_stamp(k_);
     out->index = static_cast<std::uint64_t>(k_++);
     return {ReadStatus::kFrame, ""};
   }
 
   std::optional<TimeNs> next_stamp() const override {
-    if (k_ >= sim_->frame_count()) return std::nullopt;
-    return t0_ + sim_->frame_time(k_);
+    int k = k_;
+    while (k < sim_->frame_count() && sim_->frame_dropped(k)) ++k;
+    if (k >= sim_->frame_count()) return std::nullopt;
+    return t0_ + sim_->recorded_stamp(k);
   }
-  void skip() override { ++k_; }
+  void skip() override {
+    while (k_ < sim_->frame_count() && sim_->frame_dropped(k_)) ++k_;
+    ++k_;
+  }
   std::optional<CameraCalibration> calibration() const override {
     const auto& c = sim_->scenario().camera;
     CameraCalibration cal;

@@ -610,6 +610,30 @@ std::string html_report(const RunResult& run, const Metrics& m, const ReportOpti
     html << nis.svg();
   }
   html << "</div>\n";
+  // The fused camera pose at each image stamp against the truth: a stamp/pose misalignment while turning
+  // shows here first (1 rad/s and 5 ms are 5 mrad, 4 cm at 8 m).
+  if (m.camera_pose.frames > 0) {
+    Range tr, er;
+    std::vector<std::pair<double, double>> pts;
+    for (const FrameRecord& f : run.frames) {
+      if (!f.camera_rotation_error_rad) continue;
+      pts.emplace_back(secs(f.stamp), *f.camera_rotation_error_rad * 1e3);
+      tr.add(pts.back().first);
+      er.add(pts.back().second);
+    }
+    er.add(0.0);
+    html << "<h2>Camera pose at the image stamps</h2>\n<p>Against the truth (robot0, kicker joint, mount): "
+            "rotation "
+         << "median " << fmt(m.camera_pose.rotation_median_mrad, 2) << " mrad, 95 % "
+         << fmt(m.camera_pose.rotation_p95_mrad, 2) << " mrad, max "
+         << fmt(m.camera_pose.rotation_max_mrad, 2) << " mrad over " << m.camera_pose.frames
+         << " frames; position median " << fmt(m.camera_pose.position_median_m * 100.0, 1) << " cm, max "
+         << fmt(m.camera_pose.position_max_m * 100.0, 1) << " cm.</p>\n<div class=\"plots\">\n";
+    Plot pe("camera rotation error per frame", tr.padded(0.01, 1.0), er.padded(0.05, 0.5), false,
+            "time since the first frame [s]", "error [mrad]");
+    pe.polyline(pts, "#36c", 1.5);
+    html << pe.svg() << "</div>\n";
+  }
   // Every track's life: confirmed ones in full, the rest counted by how they ended and listed below.
   {
     const TimeNs t0 = run.frames.empty() ? 0 : run.frames.front().stamp;

@@ -186,6 +186,22 @@ Metrics compute_metrics(const RunResult& run, double match_radius_m) {
   m.nis_ball = nis_stats(ball);
   m.table = evaluator.report(true);
   m.lives = track_lives(run);
+  std::vector<double> rot, pos;
+  for (const FrameRecord& f : run.frames) {
+    if (f.camera_rotation_error_rad) rot.push_back(*f.camera_rotation_error_rad * 1e3);
+    if (f.camera_position_error_m) pos.push_back(*f.camera_position_error_m);
+  }
+  const auto quantile = [](std::vector<double> v, double q) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(q * (v.size() - 1) + 0.5)))];
+  };
+  m.camera_pose.frames = static_cast<int>(rot.size());
+  m.camera_pose.rotation_median_mrad = quantile(rot, 0.5);
+  m.camera_pose.rotation_p95_mrad = quantile(rot, 0.95);
+  m.camera_pose.rotation_max_mrad = quantile(rot, 1.0);
+  m.camera_pose.position_median_m = quantile(pos, 0.5);
+  m.camera_pose.position_max_m = quantile(pos, 1.0);
   return m;
 }
 
@@ -196,7 +212,8 @@ std::string describe(const te::TrackEvent& e) {
     char b[96];
     std::snprintf(b, sizeof b, " (value %.4g, limit %.4g)", e.value, e.limit);
     s += b;
-  } else if (e.kind == te::TrackEventKind::kLost || e.kind == te::TrackEventKind::kRemoved) {
+  } else if (e.kind == te::TrackEventKind::kLost ||
+             (e.kind == te::TrackEventKind::kRemoved && (e.detail == "timeout" || e.detail == "lost"))) {
     char b[64];
     std::snprintf(b, sizeof b, " after %.2f s without update", e.value);
     if (e.value > 0.0) s += b;
@@ -323,8 +340,9 @@ std::string metrics_json(const Metrics& m, const RunResult& run) {
     << ", \"tracks_rejected_not_ballistic\": " << c.tracks_rejected_not_ballistic
     << ", \"tracks_not_created_limit\": " << c.tracks_not_created_limit
     << ", \"tracks_evicted_budget\": " << c.tracks_evicted_budget
-    << ", \"clutter_forgotten\": " << c.clutter_forgotten << ", \"tracks_lost\": " << c.tracks_lost
-    << ", \"ml_fits\": " << c.ml_fits << ", \"ml_fits_unusable\": " << c.ml_fits_unusable
+    << ", \"clutter_forgotten\": " << c.clutter_forgotten << ", \"tracks_merged\": " << c.tracks_merged
+    << ", \"tracks_lost\": " << c.tracks_lost << ", \"ml_fits\": " << c.ml_fits
+    << ", \"ml_fits_unusable\": " << c.ml_fits_unusable
     << ", \"ml_unusable_solver\": " << c.ml_unusable_solver
     << ", \"ml_unusable_cost\": " << c.ml_unusable_cost
     << ", \"ml_unusable_covariance\": " << c.ml_unusable_covariance
@@ -332,6 +350,22 @@ std::string metrics_json(const Metrics& m, const RunResult& run) {
     << ", \"ekf_updates\": " << c.ekf_updates << ", \"ekf_gated\": " << c.ekf_gated
     << ", \"segments_from_nis\": " << c.segments_from_nis
     << ", \"segments_from_bounce\": " << c.segments_from_bounce << "},\n";
+  o << "  \"camera_pose_error\": {\"frames\": " << m.camera_pose.frames
+    << ", \"rotation_median_mrad\": " << num(m.camera_pose.rotation_median_mrad)
+    << ", \"rotation_p95_mrad\": " << num(m.camera_pose.rotation_p95_mrad)
+    << ", \"rotation_max_mrad\": " << num(m.camera_pose.rotation_max_mrad)
+    << ", \"position_median_m\": " << num(m.camera_pose.position_median_m)
+    << ", \"position_max_m\": " << num(m.camera_pose.position_max_m) << ", \"rotation_by_frame_mrad\": [";
+  {
+    bool first = true;
+    for (const FrameRecord& f : run.frames) {
+      if (!f.camera_rotation_error_rad) continue;
+      o << (first ? "" : ", ") << "[" << num(to_seconds(f.stamp - t0)) << ", "
+        << num(*f.camera_rotation_error_rad * 1e3, 4) << "]";
+      first = false;
+    }
+  }
+  o << "]},\n";
   o << "  \"track_lives\": [";
   for (std::size_t k = 0; k < m.lives.size(); ++k) {
     const TrackLife& l = m.lives[k];

@@ -2,7 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -241,6 +244,37 @@ RunResult run_dataset(const std::string& root, const OfflineConfig& config) {
     }
   };
 
+  // The true camera pose at a stamp: robot0 truth and the kicker joint interpolated, through the mount
+  // (paper eq. 1-2); none without robot truth, joints or a mount.
+  geometry::Pose3 mount;
+  if (run.info.T_kicker_camera) {
+    Eigen::Matrix4d m =
+        Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(run.info.T_kicker_camera->data());
+    mount.rotation = Eigen::Quaterniond(m.topLeftCorner<3, 3>()).normalized();
+    mount.translation = m.topRightCorner<3, 1>();
+  }
+  const auto true_camera_pose = [&](TimeNs t) -> std::optional<geometry::Pose3> {
+    if (run.robot_truth.size() < 2 || sensors.joints.size() < 2 || !run.info.T_kicker_camera)
+      return std::nullopt;
+    auto r = std::lower_bound(run.robot_truth.begin(), run.robot_truth.end(), t,
+                              [](const RobotTruth& a, TimeNs v) { return a.stamp < v; });
+    auto j = std::lower_bound(sensors.joints.begin(), sensors.joints.end(), t,
+                              [](const robot_sim::JointReading& a, TimeNs v) { return a.t < v; });
+    if (r == run.robot_truth.begin() || r == run.robot_truth.end() || j == sensors.joints.begin() ||
+        j == sensors.joints.end())
+      return std::nullopt;
+    const RobotTruth &r0 = *(r - 1), &r1 = *r;
+    const double a = static_cast<double>(t - r0.stamp) / static_cast<double>(r1.stamp - r0.stamp);
+    geometry::PlanarPose p;
+    p.x_m = r0.pose.x_m + a * (r1.pose.x_m - r0.pose.x_m);
+    p.y_m = r0.pose.y_m + a * (r1.pose.y_m - r0.pose.y_m);
+    p.theta_rad = r0.pose.theta_rad + a * std::remainder(r1.pose.theta_rad - r0.pose.theta_rad, 2.0 * M_PI);
+    const auto &j0 = *(j - 1), &j1 = *j;
+    const double b = static_cast<double>(t - j0.t) / static_cast<double>(j1.t - j0.t);
+    const double kicker = j0.kicker_rad + b * (j1.kicker_rad - j0.kicker_rad);
+    return geometry::camera_pose_in_world(p, kicker, mount);
+  };
+
   for (;;) {
     camera_driver::Frame frame;
     const camera_driver::ReadResult r = source->read(0, &frame);
@@ -262,6 +296,13 @@ RunResult run_dataset(const std::string& root, const OfflineConfig& config) {
     feed_until(frame.stamp);
     const auto pose = fuser.camera_history().lookup(frame.stamp);
     if (pose) rec.camera_position = pose->translation;
+    if (pose) {
+      if (const auto truth = true_camera_pose(frame.stamp)) {
+        rec.camera_rotation_error_rad =
+            Eigen::AngleAxisd((truth->rotation.conjugate() * pose->rotation).normalized()).angle();
+        rec.camera_position_error_m = (truth->translation - pose->translation).norm();
+      }
+    }
     if (pose && !run.ball_truth.empty()) {
       if (const auto b = interpolate_truth(run.ball_truth, frame.stamp)) {
         const Eigen::Vector3d pc = pose->inverse().transform(b->position);

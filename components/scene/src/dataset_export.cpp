@@ -70,8 +70,9 @@ ExportSummary export_dataset(const SceneSimulator& sim, const std::string& out_d
     const Renderer renderer(sim);
     const int frames = static_cast<int>(std::floor(duration_s * sc.camera.rate_hz + 1e-9));
     for (int k = 0; k < frames; ++k) {
+      if (sim.frame_dropped(k)) continue;
       const RenderedFrame f = renderer.render_frame(k);
-      const TimeNs stamp = time_zero_ns + f.t;
+      const TimeNs stamp = time_zero_ns + sim.recorded_stamp(k);
       const std::string name = std::to_string(stamp) + ".png";
       if (!cv::imwrite((root / "cam0/data" / name).string(), f.bgr)) {
         throw std::runtime_error("cannot write " + (root / "cam0/data" / name).string());

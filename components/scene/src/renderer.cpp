@@ -135,6 +135,17 @@ Eigen::Vector3f Renderer::wall_color(int wall, float s, float z) const {
   const std::uint64_t h =
       mix(sim_.scenario().seed * 1315423911ull ^ (static_cast<std::uint64_t>(wall) << 56) ^
           (static_cast<std::uint64_t>(i) << 20) ^ static_cast<std::uint64_t>(j));
+  if (f.audience_ball_colour_fraction > 0.0) {
+    // A crowd: each cell is one person's shirt with dark seats and aisles around it, so shirts stay apart.
+    const float fs = s / b - std::floor(s / b), fz = (z - 0.8f) / b - std::floor((z - 0.8f) / b);
+    if (fs < 0.2f || fs > 0.8f || fz > 0.75f) return Eigen::Vector3f(45, 40, 40);
+  }
+  // Ball-coloured shirts: orange to red, as a detector tuned for the ball sees them.
+  if (static_cast<double>((h >> 40) % 10000) < 10000.0 * f.audience_ball_colour_fraction) {
+    const float shade = 0.75f + 0.25f * static_cast<float>((h >> 24) % 256) / 255.0f;
+    const float green = 40.0f + static_cast<float>((h >> 16) % 80);
+    return Eigen::Vector3f(10.0f, green, 250.0f) * shade;
+  }
   return kAudience[h % (sizeof(kAudience) / sizeof(kAudience[0]))];
 }
 

@@ -133,6 +133,7 @@ void read_field(MapReader r, FieldSpec* f) {
   r.number("audience_distance_m", &f->audience_distance_m, 0.5, 100);
   r.number("audience_height_m", &f->audience_height_m, 0.1, 50);
   r.number("audience_block_m", &f->audience_block_m, 0.05, 5);
+  r.number("audience_ball_colour_fraction", &f->audience_ball_colour_fraction, 0, 1);
   r.color("grass_bgr", &f->grass_bgr);
   r.color("line_bgr", &f->line_bgr);
   r.color("surround_bgr", &f->surround_bgr);
@@ -255,6 +256,8 @@ void read_camera(MapReader r, CameraSpec* c) {
   r.number("exposure_s", &c->exposure_s, 0, 0.1);
   r.integer("blur_samples", &c->blur_samples, 1, 64);
   r.number("noise_sigma", &c->noise_sigma, 0, 50);
+  r.number("stamp_jitter_s", &c->stamp_jitter_s, 0, 0.01);
+  r.number("drop_fraction", &c->drop_fraction, 0, 0.5);
   r.finish();
   if (c->exposure_s > 1.0 / c->rate_hz) {
     throw ScenarioError(r.source() + ": key 'camera.exposure_s': longer than the frame period");

@@ -63,4 +63,28 @@ TimeNs SceneSimulator::frame_time(int k) const {
   return static_cast<TimeNs>(std::llround(static_cast<double>(k) * 1e9 / scenario_.camera.rate_hz));
 }
 
+namespace {
+// Uniform in [0, 1) from the seed, a stream tag and the frame index (splitmix64).
+double frame_uniform(std::uint64_t seed, std::uint64_t tag, int k) {
+  std::uint64_t z =
+      seed * 0x9E3779B97F4A7C15ull + tag * 0xBF58476D1CE4E5B9ull + static_cast<std::uint64_t>(k);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * (1.0 / 9007199254740992.0);
+}
+}  // namespace
+
+TimeNs SceneSimulator::recorded_stamp(int k) const {
+  const double j = scenario_.camera.stamp_jitter_s;
+  if (!(j > 0.0)) return frame_time(k);
+  const double off = (2.0 * frame_uniform(scenario_.seed, 1, k) - 1.0) * j;
+  return frame_time(k) + static_cast<TimeNs>(std::llround(off * 1e9));
+}
+
+bool SceneSimulator::frame_dropped(int k) const {
+  const double p = scenario_.camera.drop_fraction;
+  return p > 0.0 && frame_uniform(scenario_.seed, 2, k) < p;
+}
+
 }  // namespace msl::scene

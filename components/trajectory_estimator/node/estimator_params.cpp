@@ -30,6 +30,10 @@ void declare_estimator_params(params::ParameterSet& s, EstimatorParams* c, Estim
       .range(0, 1);
   s.declare("measurement.stamp_sigma_s", &m.stamp_sigma_s, "1-sigma of an image stamp vs the exposure [s]")
       .range(0, 0.1);
+  s.declare(
+       "measurement.pose_timing_sigma_s", &m.pose_timing_sigma_s,
+       "1-sigma of the camera heading's timing in the pose history, times the yaw rate on the azimuth [s]")
+      .range(0, 0.1);
   s.declare("measurement.distance_model", &n->distance_model,
             "range from radius: exact_sphere (R / sin alpha) | paper_small_angle (eq. 6)")
       .choices({"exact_sphere", "paper_small_angle"});

@@ -126,8 +126,10 @@ MeasurementResult make_measurement(const BallCandidate& c, TimeNs stamp,
   }
   cov(2, 2) += params.pose_heading_sigma_rad * params.pose_heading_sigma_rad;
   if (std::isfinite(camera_yaw_rate_radps)) {
-    const double turn = camera_yaw_rate_radps * params.stamp_sigma_s;
-    cov(2, 2) += turn * turn;
+    const double turn2 = camera_yaw_rate_radps * camera_yaw_rate_radps *
+                         (params.stamp_sigma_s * params.stamp_sigma_s +
+                          params.pose_timing_sigma_s * params.pose_timing_sigma_s);
+    cov(2, 2) += turn2;
   }
   cov = 0.5 * (cov + cov.transpose());
 

@@ -65,19 +65,17 @@ Rejection reject_unfitted(const std::vector<Measurement>& ms, const geometry::Po
   }
   const double limit = chi_square_quantile(tp.static_probability, 3.0 * static_cast<double>(ms.size()) - 3.0);
   const bool world_static = chi2 <= limit;
-  if (spread < tp.camera_locked_max_px) {
-    const bool moved =
-        (camera_now.translation - camera_at_first.translation).norm() >= tp.camera_locked_min_motion_m ||
-        rotation_angle(camera_now.rotation, camera_at_first.rotation) >= tp.camera_locked_min_turn_rad;
-    if (moved) return {RejectReason::kMovesWithCamera, spread, tp.camera_locked_max_px};
-    if (world_static) return {RejectReason::kStatic, spread, tp.camera_locked_max_px};
-    // Still in the image, not still in the world, the camera has not moved enough to tell: wait.
-    out.wait = true;
-    return out;
-  }
+  const bool locked = spread < tp.camera_locked_max_px;
+  const bool moved =
+      (camera_now.translation - camera_at_first.translation).norm() >= tp.camera_locked_min_motion_m ||
+      rotation_angle(camera_now.rotation, camera_at_first.rotation) >= tp.camera_locked_min_turn_rad;
+  if (locked && moved) return {RejectReason::kMovesWithCamera, spread, tp.camera_locked_max_px};
+  // Static before outside: a still object keeps the world-point gate, which holds while the camera turns.
+  if (world_static) return {RejectReason::kStatic, chi2, limit};
   const double beyond = beyond_field(mean, tp);
   if (beyond > 0.0) return {RejectReason::kOutsideField, beyond, 0.0};
-  if (world_static) return {RejectReason::kStatic, chi2, limit};
+  // Still in the image, not still in the world, the camera has not moved enough to tell: wait.
+  out.wait = locked;
   return out;
 }
 

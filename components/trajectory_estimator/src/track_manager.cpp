@@ -86,6 +86,7 @@ ManagerCounters& ManagerCounters::operator+=(const ManagerCounters& o) {
   ekf_from_last_fit += o.ekf_from_last_fit;
   tracks_evicted_budget += o.tracks_evicted_budget;
   clutter_forgotten += o.clutter_forgotten;
+  tracks_merged += o.tracks_merged;
   ekf_updates += o.ekf_updates;
   ekf_gated += o.ekf_gated;
   segments_from_nis += o.segments_from_nis;
@@ -163,6 +164,7 @@ FrameOutput TrackManager::process_frame(TimeNs stamp, const std::optional<geomet
     const std::vector<TrackPrediction> predictions = predict(frame, &out);
     const std::vector<int> assignment = associate(frame, predictions);
     update(frame, assignment, &out);
+    merge_duplicates(stamp, &out);
     const std::vector<std::uint32_t> lost = prune(stamp, &out);
     out.tracks = outputs(stamp, lost);
     out.processed = true;
@@ -307,13 +309,16 @@ std::optional<std::size_t> TrackManager::eviction_candidate(TimeNs stamp) const 
 
 void TrackManager::update(const Frame& frame, const std::vector<int>& assignment, FrameOutput* out) {
   const std::size_t existing = tracks_.size();
+  // Associated measurements first, so that a track updated in this frame is never taken for a stale one.
   for (std::size_t j = 0; j < assignment.size(); ++j) {
-    const Measurement& m = frame.measurements[j];
     if (assignment[j] >= 0 && static_cast<std::size_t>(assignment[j]) < existing) {
       ++out->counters.candidates_associated;
-      update_track(tracks_[assignment[j]], m, frame, out);
-      continue;
+      update_track(tracks_[assignment[j]], frame.measurements[j], frame, out);
     }
+  }
+  for (std::size_t j = 0; j < assignment.size(); ++j) {
+    const Measurement& m = frame.measurements[j];
+    if (assignment[j] >= 0 && static_cast<std::size_t>(assignment[j]) < existing) continue;
     if (live_track_count() >= params_.tracker.max_tracks) {
       // The budget never keeps a new candidate (a ball just kicked) out: the stalest unfitted track goes.
       const auto victim = eviction_candidate(frame.stamp);
@@ -588,6 +593,34 @@ void TrackManager::maybe_bounce(Track& t, TimeNs stamp, FrameOutput* out) {
   t.consecutive_high_nis = 0;
   ++out->counters.segments_from_bounce;
   event(out, stamp, t, TrackEventKind::kSegment, "bounce");
+}
+
+void TrackManager::merge_duplicates(TimeNs stamp, FrameOutput* out) {
+  // Two fitted tracks on one ball (a measurement gated out of the first started the second): the one with
+  // fewer measurements goes once their positions agree within the gate of their summed covariances.
+  const auto fitted = [](const Track& t) {
+    return !t.is_clutter() && !t.evicted && (t.phase == TrackPhase::kMl || t.phase == TrackPhase::kEkf);
+  };
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    if (!fitted(tracks_[i])) continue;
+    const StateEstimate a = track_estimate(tracks_[i], stamp);
+    for (std::size_t j = i + 1; j < tracks_.size(); ++j) {
+      if (!fitted(tracks_[j]) || tracks_[i].evicted) continue;
+      const StateEstimate b = track_estimate(tracks_[j], stamp);
+      const Eigen::Vector3d d = a.state.head<3>() - b.state.head<3>();
+      const Eigen::Matrix3d s = a.covariance.topLeftCorner<3, 3>() + b.covariance.topLeftCorner<3, 3>();
+      const Eigen::LDLT<Eigen::Matrix3d> ldlt(s);
+      if (ldlt.info() != Eigen::Success) continue;
+      const double d2 = d.dot(ldlt.solve(d));
+      if (!(d2 <= association_gate_)) continue;
+      Track& older = tracks_[i].total_measurements >= tracks_[j].total_measurements ? tracks_[i] : tracks_[j];
+      Track& younger = &older == &tracks_[i] ? tracks_[j] : tracks_[i];
+      younger.evicted = true;
+      ++out->counters.tracks_merged;
+      event(out, stamp, younger, TrackEventKind::kRemoved, "duplicate of " + std::to_string(older.id), d2,
+            association_gate_);
+    }
+  }
 }
 
 std::vector<std::uint32_t> TrackManager::prune(TimeNs stamp, FrameOutput* out) {

@@ -6,6 +6,7 @@ target_link_libraries(msl_te_scene_sim PUBLIC msl_trajectory_estimator_core)
 add_executable(test_trajectory_estimator
   test_basics.cpp
   test_drag.cpp
+  test_manager_parts.cpp
   test_measurement.cpp
   test_ml_crlb.cpp
   test_ekf.cpp

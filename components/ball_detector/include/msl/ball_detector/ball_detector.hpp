@@ -42,9 +42,10 @@ struct DetectorParams {
   int close_kernel_px = 3;        ///< morphological closing (fills highlights and seams); 0 or 1 = off
   double min_area_px = 10.0;      ///< smallest blob kept [px^2] (radius ~1.8 px)
   double max_area_px = 150000.0;  ///< largest blob kept [px^2]
-  int max_candidates = 10;        ///< candidates reported per image, best score first
-  double min_score = 0.05;        ///< candidates below are dropped
-  double min_radius_px = 1.5;     ///< fitted radius range
+  int max_candidates =
+      24;  ///< candidates reported per image, best score first (a crowd in ball-coloured shirts gives 10-20)
+  double min_score = 0.05;     ///< candidates below are dropped
+  double min_radius_px = 1.5;  ///< fitted radius range
   double max_radius_px = 240.0;
   double edge_search_inner = 0.35;  ///< rays start at this fraction of the blob radius
   double edge_search_outer = 1.6;   ///< and end at this fraction (+ 3 px)

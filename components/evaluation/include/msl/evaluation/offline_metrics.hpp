@@ -83,6 +83,12 @@ struct Metrics {
   NisStats nis_ball;             ///< EKF updates of tracks that were the ball
   std::string table;             ///< FlightEvaluator::report(): the msl_sim_report table
   std::vector<TrackLife> lives;  ///< every track's life (created, phase changes, why it ended)
+  /// Fused camera pose at the image stamps against the truth (frames with robot truth only).
+  struct PoseError {
+    int frames = 0;
+    double rotation_median_mrad = 0.0, rotation_p95_mrad = 0.0, rotation_max_mrad = 0.0;
+    double position_median_m = 0.0, position_max_m = 0.0;
+  } camera_pose;
 };
 
 /// Judges a run. Truth reaches the evaluator just ahead of each frame (every sample up to the frame stamp

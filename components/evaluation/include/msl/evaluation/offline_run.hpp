@@ -87,7 +87,11 @@ struct FrameRecord {
   bool processed = false;  ///< the estimator had a camera pose (else the frame was dropped and counted)
   std::vector<CandidateRecord> candidates;
   std::optional<Eigen::Vector2d> true_ball_px;  ///< the true ball projected with the fused pose, if in view
-  std::optional<Eigen::Vector3d> camera_position;         ///< fused camera position in world [m]
+  std::optional<Eigen::Vector3d> camera_position;  ///< fused camera position in world [m]
+  /// Fused camera pose at the image stamp against the true one (robot0 truth, the kicker joint, the mount):
+  /// rotation angle [rad] and position error [m]; none without robot truth.
+  std::optional<double> camera_rotation_error_rad;
+  std::optional<double> camera_position_error_m;
   std::vector<trajectory_estimator::TrackOutput> tracks;  ///< the estimator's outputs (ml, ekf, lost)
 };
 

@@ -43,6 +43,8 @@ struct FieldSpec {
   double audience_distance_m = 3.0;  ///< audience wall distance beyond the boundary lines
   double audience_height_m = 3.5;    ///< audience wall height
   double audience_block_m = 0.35;    ///< size of the coloured blocks (people) on the audience wall
+  double audience_ball_colour_fraction =
+      0.0;  ///< share of the people wearing ball-coloured (orange/red) shirts
   ColorBgr grass_bgr{40, 135, 45};
   ColorBgr line_bgr{235, 235, 235};
   ColorBgr surround_bgr{90, 90, 90};  ///< floor beyond the run-off area
@@ -112,6 +114,9 @@ struct CameraSpec {
   double exposure_s = 0.004;  ///< shutter time; the stamp is the exposure mid-point
   int blur_samples = 16;      ///< sub-samples per pixel (space and time) for the ball and moving objects
   double noise_sigma = 2.0;   ///< Gaussian pixel noise [8-bit levels]
+  double stamp_jitter_s =
+      0.0;  ///< recorded stamps = exposure mid-point + uniform(-j, j) (a driver's timing) [s]
+  double drop_fraction = 0.0;  ///< share of frames the camera drops (never delivered) [0..1]
 };
 
 /// IMU in base_link (identity mounting) for the dataset export and robot_sim.

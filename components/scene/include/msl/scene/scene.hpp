@@ -47,6 +47,11 @@ class SceneSimulator {
   const geometry::PinholeCamera& camera() const { return camera_; }
   /// Exposure mid-point of frame k (k / rate_hz).
   TimeNs frame_time(int k) const;
+  /// The stamp the camera records for frame k: frame_time(k) plus the scenario's stamp jitter
+  /// (camera.stamp_jitter_s, deterministic per seed and frame).
+  TimeNs recorded_stamp(int k) const;
+  /// Frame k is dropped by the camera (camera.drop_fraction, deterministic per seed and frame).
+  bool frame_dropped(int k) const;
   int frame_count() const { return scenario_.frame_count(); }
 
  private:

@@ -37,7 +37,7 @@ enum class TrackEventKind {
   kSegment,    ///< new flight segment (detail: bounce | nis | ml_failures)
   kRejected,   ///< false positive (detail: the test; value and limit)
   kLost,       ///< no update for max_age_s
-  kRemoved,    ///< forgotten (detail: timeout | lost | budget | clutter_limit)
+  kRemoved,    ///< forgotten (detail: timeout | lost | budget | clutter_limit | duplicate of <id>)
 };
 
 const char* to_string(TrackPhase phase);
@@ -86,6 +86,7 @@ struct ManagerCounters {
   std::uint64_t ekf_from_last_fit = 0;       ///< hand-off from the last usable fit after a failed refit
   std::uint64_t tracks_evicted_budget = 0;   ///< an unfitted track removed to make room for a new one
   std::uint64_t clutter_forgotten = 0;       ///< rejected tracks dropped beyond max_clutter
+  std::uint64_t tracks_merged = 0;           ///< a fitted track removed as the duplicate of an older one
   std::uint64_t ekf_updates = 0;
   std::uint64_t ekf_gated = 0;             ///< associated but NIS above the EKF gate
   std::uint64_t segments_from_nis = 0;     ///< new segment after repeated large NIS (kick, collision)
@@ -192,6 +193,7 @@ class TrackManager {
   std::vector<TrackPrediction> predict(const Frame& frame, FrameOutput* out);
   std::vector<int> associate(const Frame& frame, const std::vector<TrackPrediction>& predictions) const;
   void update(const Frame& frame, const std::vector<int>& assignment, FrameOutput* out);
+  void merge_duplicates(TimeNs stamp, FrameOutput* out);
   std::vector<std::uint32_t> prune(TimeNs stamp, FrameOutput* out);
 
   void update_track(Track& t, const Measurement& m, const Frame& frame, FrameOutput* out);
