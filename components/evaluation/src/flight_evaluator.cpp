@@ -31,23 +31,28 @@ void FlightEvaluator::add_truth(const TruthSample& s) {
   Flight& f = flights_.back();
   f.max_height_m = std::max(f.max_height_m, s.position.z());
   // The flight ends at the first floor contact (ball centre down to its radius); bounces after it do not
-  // count.
-  const bool contact = s.position.z() <= ball_radius_m_ + 0.02 && s.velocity.z() <= 0.0 &&
-                       f.max_height_m > ball_radius_m_ + 0.1;
-  if (!contact && s.in_flight) return;
+  // count. Sparse truth (50 Hz on /sim/ball_truth) can step over the contact: a vertical speed that turned
+  // from falling to rising near the floor is a bounce between two samples.
+  const TruthSample& prev = truth_[truth_.size() - 2];
+  const bool high_enough = f.max_height_m > ball_radius_m_ + 0.1;
+  const bool contact = s.position.z() <= ball_radius_m_ + 0.02 && s.velocity.z() <= 0.0 && high_enough;
+  const bool bounced_between = high_enough && prev.velocity.z() < 0.0 && s.velocity.z() > 0.0 &&
+                               prev.position.z() < ball_radius_m_ + 0.5;
+  if (!contact && !bounced_between && s.in_flight) return;
   f.open = false;
-  f.result.landing = s.stamp;
-  f.result.true_landing = s.position.head<2>();
-  // The sample is near the contact, not at it (2 cm above the floor is 4 ms, 3 cm of travel, early in a lob):
-  // move it along its own ballistic arc to where the centre is exactly one radius above the floor.
-  if (contact) {
-    const double dz = s.position.z() - ball_radius_m_, vz = s.velocity.z(), g = 9.81;
+  // Move the last falling sample along its own ballistic arc to where the centre is exactly one radius above
+  // the floor (a sample 2 cm above it is 4 ms, 3 cm of travel, early in a lob).
+  const TruthSample& fall = bounced_between ? prev : s;
+  f.result.landing = fall.stamp;
+  f.result.true_landing = fall.position.head<2>();
+  if (contact || bounced_between) {
+    const double dz = fall.position.z() - ball_radius_m_, vz = fall.velocity.z(), g = 9.81;
     const double disc = vz * vz + 2.0 * g * dz;
     if (disc >= 0.0) {
       const double tau = (vz + std::sqrt(disc)) / g;
-      if (std::abs(tau) < 0.05) {
-        f.result.true_landing += tau * s.velocity.head<2>();
-        f.result.landing = s.stamp + static_cast<TimeNs>(tau * 1e9);
+      if (std::abs(tau) < 0.1) {
+        f.result.true_landing += tau * fall.velocity.head<2>();
+        f.result.landing = fall.stamp + static_cast<TimeNs>(tau * 1e9);
       }
     }
   }

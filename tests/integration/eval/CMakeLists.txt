@@ -5,5 +5,8 @@ if(TARGET msl-eval AND TARGET msl_scene_export)
   set(eval_here ${CMAKE_CURRENT_SOURCE_DIR})
   add_test(NAME integration.eval_offline COMMAND ${eval_here}/eval.sh ${eval_bin} ${CMAKE_SOURCE_DIR} offline)
   set_tests_properties(integration.eval_offline PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+  # Footage from an independent simulator, shipped defaults (../shared/datasets beside the checkout).
+  add_test(NAME integration.eval_foreign_datasets COMMAND ${eval_here}/foreign.sh ${eval_bin} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(integration.eval_foreign_datasets PROPERTIES TIMEOUT 300)
   # Live vs offline for every scenario: tests/integration/e2e.
 endif()
