@@ -29,7 +29,7 @@ physics:
   bounce_tangential_retention: 0.8  # fraction of horizontal velocity kept at a bounce
   rolling_deceleration_mps2: 0.6 # rolling model deceleration [m/s^2]
   rolling_max_vz_mps: 1.0        # below this vertical speed after a bounce the ball rolls [m/s]
-  rk4_max_step_s: 0.02           # RK4 step of the drag model [s]
+  rk4_max_step_s: 0.05           # RK4 step of the drag model (k v h << 1) [s]
 
 motion_model: drag               # drag (quadratic air drag, RK4; real balls) | ballistic (paper eq. 7, drag-free)
 

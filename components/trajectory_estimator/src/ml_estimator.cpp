@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include <ceres/ceres.h>
 #include <Eigen/Cholesky>
@@ -36,26 +37,13 @@ class MeasurementResidual {
     return true;
   }
 
-  template <typename T>
-  bool operator()(const T* x0, const T* cd, T* residual) const {
-    T x[6];
-    detail::propagate_cd(x0, dt_, motion_, cd[0], x);
-    whitened(x, residual);
-    return true;
-  }
-
   static ceres::CostFunction* Create(const Measurement& m, double dt_s,
                                      const detail::MotionConstants& motion) {
     return new ceres::AutoDiffCostFunction<MeasurementResidual, 3, 6>(
         new MeasurementResidual(m, dt_s, motion));
   }
-  static ceres::CostFunction* CreateWithCd(const Measurement& m, double dt_s,
-                                           const detail::MotionConstants& motion) {
-    return new ceres::AutoDiffCostFunction<MeasurementResidual, 3, 6, 1>(
-        new MeasurementResidual(m, dt_s, motion));
-  }
 
- private:
+  /// W (z - h(x)) of a ball state x at this measurement's time.
   template <typename T>
   void whitened(const T* x, T* residual) const {
     using std::asin;
@@ -84,6 +72,62 @@ class MeasurementResidual {
   Eigen::Vector3d camera_;
   Eigen::Matrix3d sqrt_info_;
   double dt_;
+  detail::MotionConstants motion_;
+};
+
+/// All measurements of a drag-model segment in one cost: the state is propagated once through the sorted
+/// measurement times (RK4 from one to the next) instead of from t_ref for each, which is what made a
+/// 30-measurement drag fit cost 20x a drag-free one.
+class FlightResidual {
+ public:
+  FlightResidual(std::vector<MeasurementResidual> residuals, std::vector<double> dts,
+                 const detail::MotionConstants& motion)
+      : residuals_(std::move(residuals)), dts_(std::move(dts)), motion_(motion) {
+    for (std::size_t k = 0; k < dts_.size(); ++k) (dts_[k] >= 0.0 ? forward_ : backward_).push_back(k);
+    std::sort(forward_.begin(), forward_.end(),
+              [&](std::size_t a, std::size_t b) { return dts_[a] < dts_[b]; });
+    std::sort(backward_.begin(), backward_.end(),
+              [&](std::size_t a, std::size_t b) { return dts_[a] > dts_[b]; });
+  }
+
+  template <typename T>
+  bool operator()(const T* x0, const T* cd, T* residual) const {
+    run(x0, cd[0], residual);
+    return true;
+  }
+  template <typename T>
+  bool operator()(const T* x0, T* residual) const {
+    run(x0, T(motion_.k_drag / std::max(1e-12, motion_.k_per_cd)), residual);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(std::vector<MeasurementResidual> r, std::vector<double> dts,
+                                     const detail::MotionConstants& motion, bool with_cd) {
+    const int n = static_cast<int>(3 * r.size());
+    auto* f = new FlightResidual(std::move(r), std::move(dts), motion);
+    if (with_cd) return new ceres::AutoDiffCostFunction<FlightResidual, ceres::DYNAMIC, 6, 1>(f, n);
+    return new ceres::AutoDiffCostFunction<FlightResidual, ceres::DYNAMIC, 6>(f, n);
+  }
+
+ private:
+  template <typename T>
+  void run(const T* x0, const T& cd, T* residual) const {
+    for (const auto* order : {&forward_, &backward_}) {
+      T s[6], next[6];
+      for (int i = 0; i < 6; ++i) s[i] = x0[i];
+      double t = 0.0;
+      for (const std::size_t k : *order) {
+        detail::propagate_cd(s, dts_[k] - t, motion_, cd, next);
+        for (int i = 0; i < 6; ++i) s[i] = next[i];
+        t = dts_[k];
+        residuals_[k].whitened(s, residual + 3 * k);
+      }
+    }
+  }
+
+  std::vector<MeasurementResidual> residuals_;
+  std::vector<double> dts_;
+  std::vector<std::size_t> forward_, backward_;
   detail::MotionConstants motion_;
 };
 
@@ -163,15 +207,27 @@ MlResult MlEstimator::fit(const std::vector<Measurement>& ms, TimeNs t_ref,
     cd = std::clamp(*drag_guess, ph.drag_coefficient_min, ph.drag_coefficient_max);
   ceres::Problem problem;
   const MotionModel start_model = model_.with_drag_coefficient(cd);
+  const bool drag = model_.type() == MotionModelType::kDrag;
+  std::vector<MeasurementResidual> flight;
+  std::vector<double> dts;
   for (Measurement m : ms) {
     const double dt = to_seconds(m.stamp - t_ref);
     // Stamp error: R_k grows with the ball's image motion, taken at the starting state (one reweighting).
     const Vector6d at = start_model.propagate(x, dt);
     m.covariance += stamp_covariance(at.head<3>(), at.tail<3>(), m.camera_position, m.stamp_sigma_s);
-    if (with_cd) {
-      problem.AddResidualBlock(MeasurementResidual::CreateWithCd(m, dt, motion), nullptr, x.data(), &cd);
+    if (drag) {
+      flight.emplace_back(m, dt, motion);
+      dts.push_back(dt);
     } else {
       problem.AddResidualBlock(MeasurementResidual::Create(m, dt, motion), nullptr, x.data());
+    }
+  }
+  if (drag) {
+    ceres::CostFunction* cost = FlightResidual::Create(std::move(flight), std::move(dts), motion, with_cd);
+    if (with_cd) {
+      problem.AddResidualBlock(cost, nullptr, x.data(), &cd);
+    } else {
+      problem.AddResidualBlock(cost, nullptr, x.data());
     }
   }
   if (with_cd) {

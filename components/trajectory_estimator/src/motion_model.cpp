@@ -1,5 +1,6 @@
 #include "msl/trajectory_estimator/motion_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <ceres/jet.h>
@@ -86,8 +87,8 @@ std::optional<double> MotionModel::time_to_floor(const Vector6d& x, double horiz
     if (t < 0.0 || t > horizon_s) return std::nullopt;
     return t;
   }
-  // Drag: march with fixed steps, then bisect the crossing.
-  const double step = 0.02;
+  // Drag: march with coarse steps, then Newton on z from the bracket's secant point.
+  const double step = 0.05;
   double t0 = 0.0;
   Vector6d s0 = x;
   if (s0[2] < r && s0[5] <= 0.0) return 0.0;
@@ -95,15 +96,15 @@ std::optional<double> MotionModel::time_to_floor(const Vector6d& x, double horiz
     const double t1 = std::min(horizon_s, t0 + step);
     const Vector6d s1 = propagate(s0, t1 - t0);
     if (s1[2] <= r && s1[5] < 0.0 && s0[2] > r) {
-      double lo = t0, hi = t1;
-      for (int i = 0; i < 40; ++i) {
-        const double mid = 0.5 * (lo + hi);
-        if (propagate(s0, mid - t0)[2] > r)
-          lo = mid;
-        else
-          hi = mid;
+      double t = t0 + (t1 - t0) * (s0[2] - r) / (s0[2] - s1[2]);
+      for (int i = 0; i < 6; ++i) {
+        const Vector6d s = propagate(s0, t - t0);
+        if (!(s[5] < -1e-9)) break;
+        const double dt = -(s[2] - r) / s[5];
+        t = std::clamp(t + dt, t0, t1);
+        if (std::abs(dt) < 1e-9) break;
       }
-      return 0.5 * (lo + hi);
+      return t;
     }
     t0 = t1;
     s0 = s1;

@@ -1,63 +1,78 @@
+// Predictions from a state estimate. An event time t*(x) is where a component of the propagated state reaches
+// a value (floor: z = radius; goal line: x = goal_x; apex: vz = 0); its derivative follows from the implicit
+// function theorem through the transition Jacobian Phi = d x(t*) / d x0, one propagation instead of a
+// perturbed root search per state component: dt*/dx0 = -Phi_i / xdot_i(t*), d x_j(t*)/dx0 = Phi_j + xdot_j
+// dt*/dx0.
 #include "msl/trajectory_estimator/predictions.hpp"
 
 #include <cmath>
-#include <functional>
 
 namespace msl::trajectory_estimator {
 namespace {
 
-// Central-difference Jacobian (rows = outputs) of f at x; false if f fails at any perturbed point.
-template <int M>
-bool numeric_jacobian(const std::function<std::optional<Eigen::Matrix<double, M, 1>>(const Vector6d&)>& f,
-                      const Vector6d& x, Eigen::Matrix<double, M, 6>* jac) {
-  for (int i = 0; i < 6; ++i) {
-    const double h = 1e-5 * std::max(1.0, std::abs(x[i]));
-    Vector6d xp = x, xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    const auto fp = f(xp);
-    const auto fm = f(xm);
-    if (!fp || !fm) return false;
-    jac->col(i) = (*fp - *fm) / (2.0 * h);
+// d(state)/dt of the model at x (drag from a short central difference; exact for ballistic).
+Vector6d state_rate(const MotionModel& model, const Vector6d& x) {
+  if (model.type() == MotionModelType::kBallistic) {
+    Vector6d d;
+    d << x[3], x[4], x[5], 0.0, 0.0, -model.physics().gravity_mps2;
+    return d;
   }
-  return true;
+  const double h = 1e-4;
+  return (model.propagate(x, h) - model.propagate(x, -h)) / (2.0 * h);
 }
 
-// Time of x(t) = goal_x within [0, t_max], or none.
-std::optional<double> time_to_plane_x(const Vector6d& x, const MotionModel& model, double goal_x,
-                                      double t_max) {
-  if (model.type() == MotionModelType::kBallistic) {
-    if (std::abs(x[3]) < 1e-9) return std::nullopt;
-    const double t = (goal_x - x[0]) / x[3];
-    if (t < 0.0 || t > t_max) return std::nullopt;
-    return t;
-  }
-  const double step = 0.02;
+// Time within [0, t_max] at which component i of the propagated state reaches value (crossing in the
+// direction given by the sign of the first difference), found by marching then Newton; none if it does not.
+std::optional<double> time_to_value(const Vector6d& x, const MotionModel& model, int i, double value,
+                                    double t_max) {
+  const double step = 0.05;
   double t0 = 0.0;
   Vector6d s0 = x;
-  double f0 = s0[0] - goal_x;
+  double f0 = s0[i] - value;
   if (f0 == 0.0) return 0.0;
   while (t0 < t_max) {
     const double t1 = std::min(t_max, t0 + step);
     const Vector6d s1 = model.propagate(s0, t1 - t0);
-    const double f1 = s1[0] - goal_x;
+    const double f1 = s1[i] - value;
     if ((f0 < 0.0) != (f1 < 0.0)) {
-      double lo = t0, hi = t1;
-      for (int i = 0; i < 40; ++i) {
-        const double mid = 0.5 * (lo + hi);
-        const double fm = model.propagate(s0, mid - t0)[0] - goal_x;
-        if ((fm < 0.0) == (f0 < 0.0))
-          lo = mid;
-        else
-          hi = mid;
+      // Newton from the bracket's secant point, kept inside the bracket.
+      double t = t0 + (t1 - t0) * f0 / (f0 - f1);
+      for (int k = 0; k < 6; ++k) {
+        const Vector6d s = model.propagate(s0, t - t0);
+        const double rate = state_rate(model, s)[i];
+        if (!(std::abs(rate) > 1e-12)) break;
+        const double dt = -(s[i] - value) / rate;
+        t = std::clamp(t + dt, t0, t1);
+        if (std::abs(dt) < 1e-9) break;
       }
-      return 0.5 * (lo + hi);
+      return t;
     }
     t0 = t1;
     s0 = s1;
     f0 = f1;
   }
   return std::nullopt;
+}
+
+struct Event {
+  double t = 0.0;
+  Vector6d state = Vector6d::Zero();
+  Eigen::Matrix<double, 7, 6> jacobian;  // rows: t*, then the 6 state components at t*
+};
+
+// The event at time t of component i: state and the Jacobian of (t*, x(t*)) with respect to the initial
+// state.
+std::optional<Event> event_at(const Vector6d& x, const MotionModel& model, int i, double t) {
+  Event e;
+  e.t = t;
+  Matrix6d phi;
+  e.state = model.propagate(x, t, &phi);
+  const Vector6d rate = state_rate(model, e.state);
+  if (!(std::abs(rate[i]) > 1e-9)) return std::nullopt;
+  const Eigen::Matrix<double, 1, 6> dt = -phi.row(i) / rate[i];
+  e.jacobian.row(0) = dt;
+  e.jacobian.bottomRows<6>() = phi + rate * dt;
+  return e;
 }
 
 }  // namespace
@@ -67,20 +82,14 @@ std::optional<ImpactPrediction> predict_floor_impact(const StateEstimate& est, c
   if (!est.state.allFinite()) return std::nullopt;
   const auto t_nom = model.time_to_floor(est.state, horizon_s);
   if (!t_nom) return std::nullopt;
-  // f(x) = [t, x, y] at contact; a generous horizon for perturbed states keeps the derivative defined.
-  const std::function<std::optional<Eigen::Vector3d>(const Vector6d&)> f =
-      [&](const Vector6d& x) -> std::optional<Eigen::Vector3d> {
-    const auto t = model.time_to_floor(x, horizon_s + 1.0);
-    if (!t) return std::nullopt;
-    const Vector6d s = model.propagate(x, *t);
-    return Eigen::Vector3d(*t, s[0], s[1]);
-  };
   ImpactPrediction out;
-  out.state = model.propagate(est.state, *t_nom);
   out.stamp = est.stamp + from_seconds(*t_nom);
+  const auto e = event_at(est.state, model, 2, *t_nom);
+  out.state = e ? e->state : model.propagate(est.state, *t_nom);
   out.point = out.state.head<2>();
-  Eigen::Matrix<double, 3, 6> j;
-  if (numeric_jacobian<3>(f, est.state, &j)) {
+  if (e) {
+    Eigen::Matrix<double, 3, 6> j;
+    j << e->jacobian.row(0), e->jacobian.row(1), e->jacobian.row(2);
     const Eigen::Matrix3d c = j * est.covariance * j.transpose();
     out.covariance = c.bottomRightCorner<2, 2>();
     out.time_sigma_s = std::sqrt(std::max(0.0, c(0, 0)));
@@ -92,27 +101,31 @@ std::optional<ImpactPrediction> predict_floor_impact(const StateEstimate& est, c
 
 std::optional<GoalCrossing> predict_goal_crossing(const StateEstimate& est, const MotionModel& model,
                                                   double goal_x_m, double goal_half_width_m,
-                                                  double goal_height_m, double horizon_s) {
+                                                  double goal_height_m, double horizon_s,
+                                                  const std::optional<std::optional<double>>& floor_time_s) {
   if (!est.state.allFinite()) return std::nullopt;
-  const auto t_floor = model.time_to_floor(est.state, horizon_s);
+  const std::optional<double> t_floor =
+      floor_time_s ? *floor_time_s : model.time_to_floor(est.state, horizon_s);
   const double t_max = t_floor ? *t_floor : horizon_s;
-  const auto t_nom = time_to_plane_x(est.state, model, goal_x_m, t_max);
+  std::optional<double> t_nom;
+  if (model.type() == MotionModelType::kBallistic) {
+    if (std::abs(est.state[3]) < 1e-9) return std::nullopt;
+    const double t = (goal_x_m - est.state[0]) / est.state[3];
+    if (t >= 0.0 && t <= t_max) t_nom = t;
+  } else {
+    t_nom = time_to_value(est.state, model, 0, goal_x_m, t_max);
+  }
   if (!t_nom) return std::nullopt;
-  const std::function<std::optional<Eigen::Vector3d>(const Vector6d&)> f =
-      [&](const Vector6d& x) -> std::optional<Eigen::Vector3d> {
-    const auto t = time_to_plane_x(x, model, goal_x_m, t_max + 1.0);
-    if (!t) return std::nullopt;
-    const Vector6d s = model.propagate(x, *t);
-    return Eigen::Vector3d(*t, s[1], s[2]);
-  };
-  const Vector6d s = model.propagate(est.state, *t_nom);
+  const auto e = event_at(est.state, model, 0, *t_nom);
+  const Vector6d s = e ? e->state : model.propagate(est.state, *t_nom);
   GoalCrossing out;
   out.stamp = est.stamp + from_seconds(*t_nom);
   out.y_m = s[1];
   out.z_m = s[2];
   out.in_goal = std::abs(s[1]) < goal_half_width_m && s[2] < goal_height_m;
-  Eigen::Matrix<double, 3, 6> j;
-  if (numeric_jacobian<3>(f, est.state, &j)) {
+  if (e) {
+    Eigen::Matrix<double, 3, 6> j;
+    j << e->jacobian.row(0), e->jacobian.row(2), e->jacobian.row(3);
     const Eigen::Matrix3d c = j * est.covariance * j.transpose();
     out.covariance = c.bottomRightCorner<2, 2>();
     out.time_sigma_s = std::sqrt(std::max(0.0, c(0, 0)));
@@ -127,42 +140,17 @@ std::optional<ApexPrediction> predict_apex(const StateEstimate& est, const Motio
   if (!est.state.allFinite() || est.state[5] <= 0.0 || model.type() == MotionModelType::kRolling) {
     return std::nullopt;
   }
-  const auto apex_time = [&](const Vector6d& x) -> std::optional<double> {
-    if (x[5] <= 0.0) return std::nullopt;
-    if (model.type() == MotionModelType::kBallistic) return x[5] / model.physics().gravity_mps2;
-    double lo = 0.0, hi = 0.0;
-    const double step = 0.02;
-    while (hi < horizon_s + 1.0) {
-      hi += step;
-      if (model.propagate(x, hi)[5] <= 0.0) break;
-      lo = hi;
-    }
-    if (model.propagate(x, hi)[5] > 0.0) return std::nullopt;
-    for (int i = 0; i < 40; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      if (model.propagate(x, mid)[5] > 0.0)
-        lo = mid;
-      else
-        hi = mid;
-    }
-    return 0.5 * (lo + hi);
-  };
-  const auto t = apex_time(est.state);
+  const std::optional<double> t = model.type() == MotionModelType::kBallistic
+                                      ? std::optional<double>(est.state[5] / model.physics().gravity_mps2)
+                                      : time_to_value(est.state, model, 5, 0.0, horizon_s);
   if (!t || *t > horizon_s) return std::nullopt;
+  const auto e = event_at(est.state, model, 5, *t);
   ApexPrediction out;
-  const Vector6d s = model.propagate(est.state, *t);
+  const Vector6d s = e ? e->state : model.propagate(est.state, *t);
   out.stamp = est.stamp + from_seconds(*t);
   out.point = s.head<3>();
-  const std::function<std::optional<Eigen::Matrix<double, 1, 1>>(const Vector6d&)> f =
-      [&](const Vector6d& x) -> std::optional<Eigen::Matrix<double, 1, 1>> {
-    const auto ta = apex_time(x);
-    if (!ta) return std::nullopt;
-    Eigen::Matrix<double, 1, 1> h;
-    h << model.propagate(x, *ta)[2];
-    return h;
-  };
-  Eigen::Matrix<double, 1, 6> j;
-  if (numeric_jacobian<1>(f, est.state, &j)) {
+  if (e) {
+    const Eigen::Matrix<double, 1, 6> j = e->jacobian.row(3);  // z at the apex
     out.height_sigma_m = std::sqrt(std::max(0.0, (j * est.covariance * j.transpose())(0, 0)));
   }
   return out;

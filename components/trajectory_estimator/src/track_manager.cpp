@@ -740,12 +740,14 @@ std::vector<TrackOutput> TrackManager::outputs(TimeNs stamp,
       o.drag_coefficient_sigma = t.ml->flight.drag_coefficient_sigma();
       o.initial = t.ml->estimate;
     }
+    std::optional<std::optional<double>> floor_time;
     if (t.motion == TrackMotion::kAerial) {
       o.impact = predict_floor_impact(o.estimate, t.model, tp.max_prediction_horizon_s);
       o.apex = predict_apex(o.estimate, t.model, tp.max_prediction_horizon_s);
+      floor_time = o.impact ? std::optional<double>(to_seconds(o.impact->stamp - stamp)) : std::nullopt;
     }
     o.goal_crossing = predict_goal_crossing(o.estimate, t.model, tp.goal_x_m, tp.goal_half_width_m,
-                                            tp.goal_height_m, tp.max_prediction_horizon_s);
+                                            tp.goal_height_m, tp.max_prediction_horizon_s, floor_time);
     const double phase_weight = t.phase == TrackPhase::kEkf ? 1.0 : (t.phase == TrackPhase::kMl ? 0.5 : 0.1);
     double nis_fraction = 1.0;
     if (!t.recent_nis.empty()) {

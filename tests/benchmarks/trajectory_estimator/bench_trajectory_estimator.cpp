@@ -1,4 +1,5 @@
-// Benchmarks: ML fit with 8/15/30 measurements (target < 0.5 ms at 30), EKF update (target < 5 us), manager
+// Benchmarks: ML fit with 8/15/30 measurements (target < 0.5 ms at 30), drag-free (paper, 6 parameters) and the
+// shipped drag model with Cd estimated (7 parameters); EKF update (target < 5 us, 6 and 7 states); manager
 // step with 20 candidates and 5 tracks (target < 200 us). Synthetic data from the test scene, seed 21.
 #include <random>
 
@@ -29,6 +30,33 @@ void BM_MlFit(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_MlFit)->Arg(8)->Arg(15)->Arg(30)->Unit(benchmark::kMicrosecond);
+
+// The shipped model: drag, Cd the 7th unknown with its prior.
+void BM_MlFitDragCd(benchmark::State& state) {
+  const sim::Observation obs = lob_observation(static_cast<int>(state.range(0)));
+  const MlEstimator ml(MlParams{}, MotionModel(MotionModelType::kDrag, PhysicsParams{}));
+  for (auto _ : state) {
+    MlResult r = ml.fit(obs.measurements, obs.measurements.front().stamp);
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_MlFitDragCd)->Arg(8)->Arg(15)->Arg(30)->Unit(benchmark::kMicrosecond);
+
+void BM_EkfUpdateDragCd(benchmark::State& state) {
+  const sim::Observation obs = lob_observation(30);
+  const MotionModel model(MotionModelType::kDrag, PhysicsParams{});
+  const MlEstimator ml(MlParams{}, model);
+  const std::vector<Measurement> head(obs.measurements.begin(), obs.measurements.begin() + 10);
+  const MlResult fit = ml.fit(head, head.front().stamp);
+  TrajectoryEkf base(EkfParams{}, model);
+  base.initialize(fit.flight, head.back().stamp);
+  const Measurement& m = obs.measurements[10];
+  for (auto _ : state) {
+    TrajectoryEkf e = base;
+    benchmark::DoNotOptimize(e.update(m));
+  }
+}
+BENCHMARK(BM_EkfUpdateDragCd)->Unit(benchmark::kMicrosecond);
 
 void BM_EkfUpdate(benchmark::State& state) {
   const sim::Observation obs = lob_observation(30);

@@ -65,7 +65,8 @@ struct PhysicsParams {
   double bounce_tangential_retention = 0.8;  ///< fraction of horizontal velocity kept at a bounce
   double rolling_deceleration_mps2 = 0.6;    ///< rolling-model deceleration [m/s^2]
   double rolling_max_vz_mps = 1.0;  ///< after a bounce below this vertical speed the ball rolls [m/s]
-  double rk4_max_step_s = 0.02;     ///< RK4 step for the drag model [s]
+  double rk4_max_step_s =
+      0.05;  ///< RK4 step of the drag model: 6e-8 m off a 1 mm step after 1.5 s of a 12 m/s lob [s]
 };
 
 /// Maximum Likelihood batch fit (paper section 3.4). YAML section `ml`.

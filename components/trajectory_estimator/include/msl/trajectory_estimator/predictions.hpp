@@ -43,9 +43,11 @@ std::optional<ImpactPrediction> predict_floor_impact(const StateEstimate& estima
                                                      double horizon_s);
 
 /// Goal-line crossing (plane x = goal_x_m) before the first floor contact and within horizon_s, or none.
-std::optional<GoalCrossing> predict_goal_crossing(const StateEstimate& estimate, const MotionModel& model,
-                                                  double goal_x_m, double goal_half_width_m,
-                                                  double goal_height_m, double horizon_s);
+/// floor_time_s: the first floor contact from the estimate's stamp when the caller has it (none: no contact
+/// within horizon_s), so it is not searched again.
+std::optional<GoalCrossing> predict_goal_crossing(
+    const StateEstimate& estimate, const MotionModel& model, double goal_x_m, double goal_half_width_m,
+    double goal_height_m, double horizon_s, const std::optional<std::optional<double>>& floor_time_s = {});
 
 /// Apex (v_z = 0) within horizon_s if the ball is still rising, or none.
 std::optional<ApexPrediction> predict_apex(const StateEstimate& estimate, const MotionModel& model,
