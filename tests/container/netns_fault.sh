@@ -128,10 +128,13 @@ echo "netns_fault: recovery: estimator processed ${est_frames:-?} detector outpu
   "flight 2 track ${track2:-?} (${ftt2:-?} frames) error@last ${elast2:-?} m, false ${false2:-?} (limit $max_error_m m)"
 
 check ge "${published:-0}" 1 -- "camera published nothing"
-check test "${ref_images:-0}" = "${published:-x}" -- "reference recorder has ${ref_images:-0} of ${published:-?} images: no reference"
+# Images are best effort (ARCHITECTURE.md QoS): the uncut reference may miss one in a hundred on a loaded
+# machine; it stays the reference for the rest, and an image it missed is not "extra" in the cut recorder.
+check ge "$((${ref_images:-0} * 100))" "$((${published:-1} * 99))" -- "reference recorder has ${ref_images:-0} of ${published:-?} images: no reference"
 check ge "${ref_joints:-0}" "${joints_pub:-1}" -- "reference recorder has ${ref_joints:-0} of ${joints_pub:-?} joint states"
 check ge "${img_ref:-0}" 1 -- "no image before the cut"
-check test "${img_missing:-1}" = 0 -a "${img_extra:-1}" = 0 -- "cut recorder lost ${img_missing:-?} of ${img_ref:-?} images sent before the cut"
+check test "${img_missing:-1}" = 0 -- "cut recorder lost ${img_missing:-?} of ${img_ref:-?} images sent before the cut"
+check ge "$((${published:-0} - ${ref_images:-0}))" "${img_extra:-1}" -- "cut recorder has ${img_extra:-?} images before the cut that the reference lacks, more than it lost"
 check test "${jnt_missing:-1}" = 0 -a "${jnt_extra:-1}" = 0 -a "${jnt_ref:-0}" != 0 -- "cut recorder lost ${jnt_missing:-?} of ${jnt_ref:-?} joint states sent before the cut"
 check test "${imu_missing:-1}" = 0 -a "${imu_extra:-1}" = 0 -a "${imu_ref:-0}" != 0 -- "cut recorder lost ${imu_missing:-?} of ${imu_ref:-?} imu samples sent before the cut"
 # After the cut the recorder records again: at least 90 % of what the reference got then.

@@ -59,8 +59,12 @@ check_report() {  # SCENARIO: screenshot non-empty, no console errors, the inlin
   if grep -E 'CONSOLE|Uncaught' "$TMP/$name.chrome.err"; then fail "$name: console messages while loading the report"; fi
   timeout 120 chromium "${flags[@]}" --user-data-dir="$(mktemp -d -p "$TMP")" --dump-dom "file://$html" \
     >"$TMP/$name.dom" 2>/dev/null || fail "$name: chromium --dump-dom failed"
-  grep -qE 'id="js-status"[^>]*>js: ok, 5 plots<' "$TMP/$name.dom" ||
+  # top and side views, landing error, timeline, NIS, and the camera pose against the robot truth
+  grep -qE 'id="js-status"[^>]*>js: ok, 6 plots<' "$TMP/$name.dom" ||
     fail "$name: script sentinel: $(grep -o 'id="js-status"[^<]*' "$TMP/$name.dom")"
+  grep -q '<h2>Track lives</h2>' "$TMP/$name.dom" || fail "$name: no track lives in the report"
+  grep -qE 'confirmed aerial' "$TMP/$name.dom" || fail "$name: the ball's track life does not show its confirmation"
+  grep -qE 'Camera pose at the image stamps' "$TMP/$name.dom" || fail "$name: no camera pose check in the report"
   echo "$name: report.html renders ($size byte screenshot, no console errors)"
 }
 
