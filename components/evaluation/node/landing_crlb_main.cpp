@@ -1,24 +1,41 @@
-// msl_landing_crlb SCENARIO [--frames N] [--centre-sigma PX] [--radius-sigma PX] [--known-cd]
+// msl_landing_crlb SCENARIO|DATASET_DIR [--frames N] [--centre-sigma PX] [--radius-sigma PX] [--known-cd]
+//                  [--cd CD]
 // Prints, per kick of a scenario, the Cramer-Rao bound of the landing point predicted from the first N
 // frames after the kick (true trajectory, true camera poses, the scenario's physics as the motion model;
 // the drag coefficient unknown with the estimator's prior, as the estimator has it, unless --known-cd).
-// The end-to-end tests compare the live estimator with 2x this bound. Exit 0, 1 bad scenario, 2 bad usage.
+// A dataset folder (DATASET.md with ball0 and robot0 truth) gives the same bound for its first flight: the
+// true camera from robot0, the kicker joint and cam0's mount, the frames of cam0; its drag coefficient is
+// --cd. The end-to-end tests compare the live estimator with 2x this bound. Exit 0, 1 bad scenario, 2 bad
+// usage.
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include <Eigen/Geometry>
 #include <cstdlib>
 #include <exception>
 #include <string>
 
 #include "msl/evaluation/landing_crlb.hpp"
+#include "msl/evaluation/offline_run.hpp"
+#include "msl/robot_sim/dataset.hpp"
 #include "msl/scene/scene.hpp"
 
 namespace {
 
 const char* kUsage =
-    "usage: msl_landing_crlb SCENARIO.yaml [--frames N] [--centre-sigma PX] [--radius-sigma PX]\n"
+    "usage: msl_landing_crlb SCENARIO.yaml|DATASET_DIR [--frames N] [--centre-sigma PX] [--radius-sigma PX]\n"
+    "                        [--known-cd] [--cd CD]\n"
     "  --frames        frames after the kick the bound uses (default 10)\n"
     "  --centre-sigma  pixel noise of the circle centre (default 0.1 px: the detector's measured error)\n"
     "  --radius-sigma  pixel noise of the circle radius (default 0.1 px)\n"
-    "  --known-cd      the bound with the drag coefficient known (default: unknown, with the estimator's prior)\n";
+    "  --known-cd      the bound with the drag coefficient known (default: unknown, with the estimator's "
+    "prior)\n"
+    "  --cd            a dataset's true drag coefficient (default 0.3; a scenario gives its own)\n";
 
 bool parse_number(const char* s, double* out) {
   char* end = nullptr;
@@ -26,19 +43,116 @@ bool parse_number(const char* s, double* out) {
   return end != s && *end == '\0';
 }
 
+namespace te = msl::trajectory_estimator;
+namespace ev = msl::evaluation;
+namespace sc = msl::scene;
+
+te::EstimatorParams bound_params(double cd, bool known_cd) {
+  te::EstimatorParams params;  // the measurement model of the estimator, the true physics as its motion model
+  params.motion_model = cd > 0 ? te::MotionModelType::kDrag : te::MotionModelType::kBallistic;
+  params.physics.drag_coefficient = cd;
+  params.physics.estimate_drag_coefficient = !known_cd;
+  // The true noise of the frames: the pixel sigmas given, exact stamps; not the estimator's floors.
+  params.measurement.radius_sigma_fraction = 0.0;
+  params.measurement.stamp_sigma_s = 0.0;
+  return params;
+}
+
+void print_bound(int kick, double kick_s, int after, const std::optional<ev::LandingCrlb>& bound,
+                 std::size_t seen, bool known_cd) {
+  if (!bound) {
+    std::printf("kick %d at %.3f s: %d frames after the kick, %zu with the ball in view: no bound\n", kick,
+                kick_s, after, seen);
+    return;
+  }
+  std::printf(
+      "kick %d at %.3f s: %d frames after the kick, %d measurements, landing (%.2f, %.2f) m, CRLB landing "
+      "sigma "
+      "%.4f m (x %.4f, y %.4f), Cd sigma %.4f%s\ncrlb_landing_sigma_m %d %.6f\n",
+      kick, kick_s, after, bound->measurements, bound->landing.x(), bound->landing.y(),
+      bound->landing_sigma_m, std::sqrt(bound->landing_covariance(0, 0)),
+      std::sqrt(bound->landing_covariance(1, 1)), bound->drag_coefficient_sigma,
+      known_cd ? " (Cd known)" : "", kick, bound->landing_sigma_m);
+}
+
+// The bound of a dataset's first flight (ball0 truth), camera from robot0 + the kicker joint + cam0's mount.
+int dataset_bound(const std::string& root, int frames, double centre_sigma, double radius_sigma,
+                  bool known_cd, double cd) {
+  namespace fs = std::filesystem;
+  const ev::DatasetInfo info = ev::load_dataset_info(root);
+  const auto ball = ev::load_ball_truth((fs::path(root) / "ball0/data.csv").string());
+  const auto robot = ev::load_robot_truth((fs::path(root) / "robot0/data.csv").string());
+  const auto sensors = msl::robot_sim::load_robot_dataset(root);
+  if (ball.size() < 2 || robot.size() < 2 || sensors.joints.size() < 2 || !info.T_kicker_camera)
+    throw std::runtime_error(root + ": needs ball0 and robot0 truth, joints0 and cam0's T_BS");
+  const te::EstimatorParams params = bound_params(cd, known_cd);
+  const double r = params.physics.ball_radius_m;
+  std::optional<msl::TimeNs> kick;
+  for (const auto& b : ball)
+    if (ev::ball_in_flight(b, r)) {
+      kick = b.stamp;
+      break;
+    }
+  if (!kick) throw std::runtime_error(root + ": the ball never flies in ball0/data.csv");
+  Eigen::Matrix4d m =
+      Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(info.T_kicker_camera->data());
+  msl::geometry::Pose3 mount;
+  mount.rotation = Eigen::Quaterniond(m.topLeftCorner<3, 3>()).normalized();
+  mount.translation = m.topRightCorner<3, 1>();
+  const msl::geometry::PinholeCamera camera = ev::pinhole_camera(info.camera);
+  const auto interp = [](const auto& v, msl::TimeNs t, auto stamp_of) -> std::optional<std::size_t> {
+    for (std::size_t i = 1; i < v.size(); ++i)
+      if (stamp_of(v[i]) >= t && stamp_of(v[i - 1]) <= t) return i;
+    return std::nullopt;
+  };
+  std::vector<ev::CrlbFrame> seen;
+  te::Vector6d first = te::Vector6d::Zero();
+  int after = 0;
+  std::ifstream csv(fs::path(root) / "cam0/data.csv");
+  std::string line;
+  while (std::getline(csv, line) && after < frames) {
+    if (line.empty() || line[0] == '#') continue;
+    const msl::TimeNs t = std::stoll(line.substr(0, line.find(',')));
+    if (t <= *kick) continue;
+    ++after;
+    const auto b = ev::interpolate_truth(ball, t);
+    const auto ri = interp(robot, t, [](const ev::RobotTruth& x) { return x.stamp; });
+    const auto ji = interp(sensors.joints, t, [](const msl::robot_sim::JointReading& x) { return x.t; });
+    if (!b || !ri || !ji) continue;
+    const auto &r0 = robot[*ri - 1], &r1 = robot[*ri];
+    const double a = static_cast<double>(t - r0.stamp) /
+                     static_cast<double>(std::max<msl::TimeNs>(1, r1.stamp - r0.stamp));
+    msl::geometry::PlanarPose p{
+        r0.pose.x_m + a * (r1.pose.x_m - r0.pose.x_m), r0.pose.y_m + a * (r1.pose.y_m - r0.pose.y_m),
+        r0.pose.theta_rad + a * std::remainder(r1.pose.theta_rad - r0.pose.theta_rad, 2 * M_PI)};
+    const auto &j0 = sensors.joints[*ji - 1], &j1 = sensors.joints[*ji];
+    const double c =
+        static_cast<double>(t - j0.t) / static_cast<double>(std::max<msl::TimeNs>(1, j1.t - j0.t));
+    const msl::geometry::Pose3 pose =
+        msl::geometry::camera_pose_in_world(p, j0.kicker_rad + c * (j1.kicker_rad - j0.kicker_rad), mount);
+    const auto proj = sc::project_sphere(camera, pose.inverse().transform(b->position), r);
+    if (!proj || !camera.in_image(proj->outline_centre_px, proj->outline_radius_px)) continue;
+    if (seen.empty()) first << b->position, b->velocity;
+    seen.push_back(
+        {t, pose, proj->outline_centre_px.x(), proj->outline_centre_px.y(), proj->outline_radius_px});
+  }
+  const auto bound = ev::landing_crlb(seen, first, camera, params, centre_sigma, radius_sigma);
+  print_bound(1, static_cast<double>(*kick - ball.front().stamp) * 1e-9, after, bound, seen.size(), known_cd);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  namespace sc = msl::scene;
-  namespace te = msl::trajectory_estimator;
   std::string path;
-  double frames = 10, centre_sigma = 0.1, radius_sigma = 0.1;
+  double frames = 10, centre_sigma = 0.1, radius_sigma = 0.1, dataset_cd = 0.3;
   bool known_cd = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     double* target = a == "--frames"         ? &frames
                      : a == "--centre-sigma" ? &centre_sigma
                      : a == "--radius-sigma" ? &radius_sigma
+                     : a == "--cd"           ? &dataset_cd
                                              : nullptr;
     if (target) {
       if (i + 1 >= argc || !parse_number(argv[++i], target) || !(*target > 0)) {
@@ -61,23 +175,22 @@ int main(int argc, char** argv) {
     std::fputs(kUsage, stderr);
     return 2;
   }
+  if (std::filesystem::is_directory(path)) {
+    try {
+      return dataset_bound(path, static_cast<int>(frames), centre_sigma, radius_sigma, known_cd, dataset_cd);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "msl_landing_crlb: %s\n", e.what());
+      return 1;
+    }
+  }
   try {
     const sc::SceneSimulator sim(sc::load_scenario(path));
     const sc::Scenario& s = sim.scenario();
-    te::EstimatorParams
-        params;  // the measurement model of the estimator, the true physics as its motion model
-    params.motion_model =
-        s.physics.drag_coefficient > 0 ? te::MotionModelType::kDrag : te::MotionModelType::kBallistic;
+    te::EstimatorParams params = bound_params(s.physics.drag_coefficient, known_cd);
     params.physics.gravity_mps2 = s.physics.gravity_mps2;
-    params.physics.drag_coefficient = s.physics.drag_coefficient;
     params.physics.air_density_kgpm3 = s.physics.air_density_kgpm3;
     params.physics.ball_mass_kg = s.physics.ball_mass_kg;
     params.physics.ball_radius_m = s.ball.radius_m;
-    params.physics.estimate_drag_coefficient = !known_cd;  // the estimator's default: Cd unknown, with its prior
-    // The true noise of the frames: the pixel sigmas given, exact stamps (the renderer's); not the estimator's
-    // conservative floors.
-    params.measurement.radius_sigma_fraction = 0.0;
-    params.measurement.stamp_sigma_s = 0.0;
     int kick_number = 0;
     for (const sc::Kick& kick : s.kicks) {
       ++kick_number;
@@ -101,19 +214,7 @@ int main(int argc, char** argv) {
       }
       const auto bound =
           msl::evaluation::landing_crlb(seen, first_state, sim.camera(), params, centre_sigma, radius_sigma);
-      if (!bound) {
-        std::printf("kick %d at %.3f s: %d frames after the kick, %zu with the ball in view: no bound\n",
-                    kick_number, kick.time_s, after, seen.size());
-        continue;
-      }
-      std::printf(
-          "kick %d at %.3f s: %d frames after the kick, %d measurements, landing (%.2f, %.2f) m, CRLB "
-          "landing "
-          "sigma %.4f m (x %.4f, y %.4f), Cd sigma %.4f%s\ncrlb_landing_sigma_m %d %.6f\n",
-          kick_number, kick.time_s, after, bound->measurements, bound->landing.x(), bound->landing.y(),
-          bound->landing_sigma_m, std::sqrt(bound->landing_covariance(0, 0)),
-          std::sqrt(bound->landing_covariance(1, 1)), bound->drag_coefficient_sigma, known_cd ? " (Cd known)" : "",
-          kick_number, bound->landing_sigma_m);
+      print_bound(kick_number, kick.time_s, after, bound, seen.size(), known_cd);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "msl_landing_crlb: %s\n", e.what());

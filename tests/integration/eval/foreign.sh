@@ -46,6 +46,22 @@ judge() {  # name frames e10 e20 elast cd
 }
 judge keeper_lob_s101 6 0.15 0.03 0.02 -
 judge high_lob_s101 8 - 0.30 0.10 0.35
+# The landing bound of each dataset's flight (Cd unknown with the estimator's prior; the true Cd from
+# truth/scenario.yaml), and the errors as its multiples. The bound's own landing point must be the truth's.
+for spec in keeper_lob_s101:0.25:-10.18:-0.38 high_lob_s101:0.35:6.09:2.01; do
+  IFS=: read -r name cd tx ty <<<"$spec"
+  row=$(flight_row "$TMP/$name.log")
+  for n in 10 20; do
+    out=$("$BIN/msl_landing_crlb" "$DATA/$name" --frames $n --cd "$cd") || fail "$name: msl_landing_crlb failed"
+    sigma=$(awk '$1 == "crlb_landing_sigma_m" { print $3 }' <<<"$out")
+    lx=$(grep -o 'landing ([^)]*)' <<<"$out" | tr -d '(),' | awk '{ print $2 }')
+    ly=$(grep -o 'landing ([^)]*)' <<<"$out" | tr -d '(),' | awk '{ print $3 }')
+    awk -v a="$lx" -v b="$ly" -v x="$tx" -v y="$ty" 'BEGIN { d = (a - x) ^ 2 + (b - y) ^ 2; exit !(a != "" && d <= 0.05 ^ 2) }' ||
+      { echo "FAIL: $name: bound's landing ($lx, $ly) is not the true ($tx, $ty)" >&2; failed=1; }
+    e=$(flight_col "$row" "e$n")
+    echo "$name: CRLB (Cd unknown) at $n frames $sigma m; error $e m = $(awk -v e="$e" -v s="$sigma" 'BEGIN { printf "%.2f", e / s }') x the bound"
+  done
+done
 # The paper's drag-free model on the same high lob, for comparison: the shipped drag model must beat it.
 "$BIN/msl-eval" "$DATA/high_lob_s101" --out "$TMP/ballistic" --set trajectory_estimator.motion_model=ballistic \
   >"$TMP/ballistic.log" 2>&1 || fail "ballistic msl-eval failed"
