@@ -2,7 +2,11 @@
 # log. Sourced by lib.sh, judge_flight.sh and the netns tests; defines functions only.
 
 # flight_row FILE [FLIGHT]: the row of FLIGHT (default 1) without the "[sim_report]" prefix; empty if none.
-flight_row() { sed -E 's/^\[sim_report\] +//' "$1" | awk -v f="${2:-1}" '$1 == f && $2 ~ /^[0-9.]+$/ { print; exit }'; }
+# awk reads to the end (no early exit): under pipefail an early exit can kill sed with SIGPIPE, and set -e
+# then ends the caller without a word.
+flight_row() {
+  sed -E 's/^\[sim_report\] +//' "$1" | awk -v f="${2:-1}" '!done && $1 == f && $2 ~ /^[0-9.]+$/ { print; done = 1 }'
+}
 
 # flight_col ROW COLUMN, COLUMN in {track, frames, e10, e20, elast, false}. The errors are counted from the end:
 # the landing cell "(x, y)" reads "(still in flight)" while a flight is open.

@@ -16,7 +16,8 @@ namespace {
 
 // First floor contact (x, y) of the flight state x = [p; v; cd], or none.
 std::optional<Eigen::Vector2d> landing_of(const te::MotionModel& model, const te::Vector7d& x) {
-  const te::MotionModel m = model.type() == te::MotionModelType::kDrag ? model.with_drag_coefficient(x[6]) : model;
+  const te::MotionModel m =
+      model.type() == te::MotionModelType::kDrag ? model.with_drag_coefficient(x[6]) : model;
   const te::Vector6d s = x.head<6>();
   const auto t = m.time_to_floor(s, 10.0);
   if (!t) return std::nullopt;
@@ -35,11 +36,13 @@ std::optional<LandingCrlb> landing_crlb(const std::vector<CrlbFrame>& frames,
   const bool with_cd = model.estimates_drag();
   const int np = with_cd ? 7 : 6;
   te::Vector7d x0;
-  x0 << state_at_first, (params.motion_model == te::MotionModelType::kDrag ? params.physics.drag_coefficient : 0.0);
+  x0 << state_at_first,
+      (params.motion_model == te::MotionModelType::kDrag ? params.physics.drag_coefficient : 0.0);
   const TimeNs t0 = frames.front().stamp;
   Eigen::MatrixXd information = Eigen::MatrixXd::Zero(np, np);
   // Cd unknown: what the estimator knows of it beforehand is its prior.
-  if (with_cd) information(6, 6) = 1.0 / (params.physics.drag_coefficient_sigma * params.physics.drag_coefficient_sigma);
+  if (with_cd)
+    information(6, 6) = 1.0 / (params.physics.drag_coefficient_sigma * params.physics.drag_coefficient_sigma);
   LandingCrlb out;
   for (const CrlbFrame& f : frames) {
     te::BallCandidate c;
@@ -48,8 +51,8 @@ std::optional<LandingCrlb> landing_crlb(const std::vector<CrlbFrame>& frames,
     c.radius_px = f.radius_px;
     c.sigma_center_px = centre_sigma_px;
     c.sigma_radius_px = radius_sigma_px;
-    const te::MeasurementResult r = te::make_measurement(c, f.stamp, camera, f.camera_pose, params.measurement,
-                                                         params.physics.ball_radius_m);
+    const te::MeasurementResult r = te::make_measurement(c, f.stamp, camera, f.camera_pose,
+                                                         params.measurement, params.physics.ball_radius_m);
     if (!r.measurement) continue;
     Eigen::Matrix<double, 6, 7> phi;
     const te::Vector6d x = model.propagate_flight(x0, to_seconds(f.stamp - t0), &phi);

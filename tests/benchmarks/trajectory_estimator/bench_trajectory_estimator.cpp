@@ -1,6 +1,7 @@
-// Benchmarks: ML fit with 8/15/30 measurements (target < 0.5 ms at 30), drag-free (paper, 6 parameters) and the
-// shipped drag model with Cd estimated (7 parameters); EKF update (target < 5 us, 6 and 7 states); manager
-// step with 20 candidates and 5 tracks (target < 200 us). Synthetic data from the test scene, seed 21.
+// Benchmarks: ML fit with 8/15/30 measurements (target < 0.5 ms at 30), drag-free (paper, 6 parameters) and
+// the shipped drag model with Cd estimated (7 parameters); EKF update (target < 5 us, 6 and 7 states);
+// manager step with 20 candidates and 5 tracks (target < 200 us). Synthetic data from the test scene,
+// seed 21.
 #include <random>
 
 #include <benchmark/benchmark.h>

@@ -28,7 +28,7 @@ done < <(grep -v '^#' "$(dirname "$0")/limits.txt")
 row=$(flight_row "$report")
 [ -n "$row" ] || { echo "FAIL: $label: no flight 1 row in $report" >&2; exit 1; }
 from_detection=$(sed -E 's/^\[sim_report\] +//' "$report" |
-  awk '$1 == "flight" && $2 == "1:" && /first detection/ { print $(NF-3); exit }')
+  awk '!done && $1 == "flight" && $2 == "1:" && /first detection/ { print $(NF-3); done = 1 }')
 crlb=$("$bin/msl_landing_crlb" "$scenario" --frames 10 | awk '$1 == "crlb_landing_sigma_m" && $2 == 1 { print $3 }')
 track=$(flight_col "$row" track) e10=$(flight_col "$row" e10) e20=$(flight_col "$row" e20)
 elast=$(flight_col "$row" elast) false_tracks=$(flight_col "$row" false)

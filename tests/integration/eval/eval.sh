@@ -11,7 +11,7 @@ MODE=$3
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 
-json_int() { grep -oE "\"$2\": [0-9]+" "$1" | head -1 | grep -oE '[0-9]+$'; }
+json_int() { grep -oE "\"$2\": [0-9]+" "$1" | sed -n '1s/.*: //p'; }  # reads all: no SIGPIPE under pipefail
 lt() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a + 0 < b + 0) }'; }
 
 run_eval() {  # SCENARIO [msl-eval args] -> $TMP/SCENARIO/eval, stdout in $TMP/SCENARIO.out

@@ -23,8 +23,8 @@ constexpr double kTrueCd = 0.35;
 sim::Kick high_lob() {
   sim::Kick k;
   const double el = 45.0 * M_PI / 180.0, heading = 0.1;
-  k.x0 << -6.0, 0.5, sim::kBallRadius, 12.0 * std::cos(el) * std::cos(heading), 12.0 * std::cos(el) * std::sin(heading),
-      12.0 * std::sin(el);
+  k.x0 << -6.0, 0.5, sim::kBallRadius, 12.0 * std::cos(el) * std::cos(heading),
+      12.0 * std::cos(el) * std::sin(heading), 12.0 * std::sin(el);
   k.model = MotionModelType::kDrag;
   k.physics.drag_coefficient = kTrueCd;
   return k;
@@ -35,7 +35,6 @@ sim::RobotMotion behind() {
   r.start = geometry::PlanarPose{-9.0, -0.5, 0.0};
   return r;
 }
-
 
 // Landing point (x, y) of the flight state [p; v; cd] under `model` (drag coefficient from the state).
 std::optional<Eigen::Vector2d> landing(const MotionModel& model, const Vector7d& x) {
@@ -63,12 +62,13 @@ Bound crlb(const sim::Observation& obs, const geometry::PinholeCamera& camera, c
   for (std::size_t k = 0; k < obs.measurements.size(); ++k) {
     BallCandidate c = obs.clean_candidates[k];
     c.sigma_center_px = c.sigma_radius_px = pixel_sigma_px;
-    const auto m = make_measurement(c, obs.measurements[k].stamp, camera, obs.true_poses[k], mp, sim::kBallRadius);
+    const auto m =
+        make_measurement(c, obs.measurements[k].stamp, camera, obs.true_poses[k], mp, sim::kBallRadius);
     Eigen::Matrix<double, 6, 7> phi;
     const Vector6d x = model.propagate_flight(x0, to_seconds(obs.measurements[k].stamp - t_ref), &phi);
     const Eigen::Matrix3d r =
-        m.measurement->covariance + stamp_covariance(x.head<3>(), x.tail<3>(), m.measurement->camera_position,
-                                                     mp.stamp_sigma_s);
+        m.measurement->covariance +
+        stamp_covariance(x.head<3>(), x.tail<3>(), m.measurement->camera_position, mp.stamp_sigma_s);
     const Eigen::MatrixXd h =
         (measurement_jacobian(x.head<3>(), m.measurement->camera_position) * phi.topRows<3>()).leftCols(np);
     info += h.transpose() * r.ldlt().solve(h);
@@ -142,17 +142,20 @@ TEST(Drag, CdEstimateAndLandingReachTheirBounds) {
   const DragMc u40 = run(40, true, 8102);
   const DragMc k20 = run(20, false, 8103);
   const DragMc k40 = run(40, false, 8104);
-  const double cd_crlb20 = std::sqrt(u20.bound.covariance(6, 6)), cd_crlb40 = std::sqrt(u40.bound.covariance(6, 6));
+  const double cd_crlb20 = std::sqrt(u20.bound.covariance(6, 6)),
+               cd_crlb40 = std::sqrt(u40.bound.covariance(6, 6));
   std::printf(
-      "[drag] high lob Cd %.2f | 20 frames: Cd RMSE %.4f (bias %+.4f) CRLB %.4f ratio %.2f, NEES7 %.2f, landing "
-      "RMSE %.3f m (CRLB %.3f) | 40 frames: Cd RMSE %.4f (bias %+.4f) CRLB %.4f ratio %.2f, NEES7 %.2f, landing "
+      "[drag] high lob Cd %.2f | 20 frames: Cd RMSE %.4f (bias %+.4f) CRLB %.4f ratio %.2f, NEES7 %.2f, "
+      "landing "
+      "RMSE %.3f m (CRLB %.3f) | 40 frames: Cd RMSE %.4f (bias %+.4f) CRLB %.4f ratio %.2f, NEES7 %.2f, "
+      "landing "
       "RMSE %.3f m (CRLB %.3f) | Cd known: landing RMSE %.3f m, CRLB %.3f m at 20 frames, RMSE %.3f m, CRLB "
       "%.3f m at 40 | Cd unknown RMSE / known-Cd CRLB: %.2f at 20 frames, %.2f at 40\n",
-      kTrueCd, u20.cd_rmse, u20.cd_bias, cd_crlb20, u20.cd_rmse / cd_crlb20, u20.mean_nees7, u20.landing_rmse_m,
-      u20.bound.landing_sigma_m, u40.cd_rmse, u40.cd_bias, cd_crlb40, u40.cd_rmse / cd_crlb40, u40.mean_nees7,
-      u40.landing_rmse_m, u40.bound.landing_sigma_m, k20.landing_rmse_m, k20.bound.landing_sigma_m,
-      k40.landing_rmse_m, k40.bound.landing_sigma_m, u20.landing_rmse_m / k20.bound.landing_sigma_m,
-      u40.landing_rmse_m / k40.bound.landing_sigma_m);
+      kTrueCd, u20.cd_rmse, u20.cd_bias, cd_crlb20, u20.cd_rmse / cd_crlb20, u20.mean_nees7,
+      u20.landing_rmse_m, u20.bound.landing_sigma_m, u40.cd_rmse, u40.cd_bias, cd_crlb40,
+      u40.cd_rmse / cd_crlb40, u40.mean_nees7, u40.landing_rmse_m, u40.bound.landing_sigma_m,
+      k20.landing_rmse_m, k20.bound.landing_sigma_m, k40.landing_rmse_m, k40.bound.landing_sigma_m,
+      u20.landing_rmse_m / k20.bound.landing_sigma_m, u40.landing_rmse_m / k40.bound.landing_sigma_m);
   // THEN Cd is estimated to its own bound (the prior's pull included in the bound), consistently,
   EXPECT_LT(u20.cd_rmse / cd_crlb20, 1.3);
   EXPECT_LT(u40.cd_rmse / cd_crlb40, 1.3);

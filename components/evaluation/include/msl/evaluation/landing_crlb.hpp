@@ -28,7 +28,7 @@ struct LandingCrlb {
   trajectory_estimator::Matrix6d state_covariance;    ///< bound on the state at the first frame
   Eigen::Vector2d landing = Eigen::Vector2d::Zero();  ///< true first floor contact (x, y) [m]
   Eigen::Matrix2d landing_covariance = Eigen::Matrix2d::Zero();
-  double landing_sigma_m = 0.0;  ///< sqrt(trace): RMS of the landing-point error at the bound [m]
+  double landing_sigma_m = 0.0;         ///< sqrt(trace): RMS of the landing-point error at the bound [m]
   double drag_coefficient_sigma = 0.0;  ///< bound on Cd when it is estimated (prior included), else 0
 };
 
