@@ -16,7 +16,7 @@ target_compile_features(msl_offline_eval PUBLIC cxx_std_17)
 
 # The landing-point bound of a scenario's kicks or a dataset's first flight (used by the end-to-end tests).
 add_executable(msl_landing_crlb node/landing_crlb_main.cpp)
-target_link_libraries(msl_landing_crlb PRIVATE msl_offline_eval msl_robot_sim_core msl_scene)
+target_link_libraries(msl_landing_crlb PRIVATE msl_offline_eval msl_scene)
 
 if(MSL_WITH_DDS)
   add_executable(msl_sim_report node/sim_report_main.cpp)

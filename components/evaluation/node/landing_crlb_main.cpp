@@ -15,14 +15,12 @@
 #include <stdexcept>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <cstdlib>
 #include <exception>
 #include <string>
 
 #include "msl/evaluation/landing_crlb.hpp"
 #include "msl/evaluation/offline_run.hpp"
-#include "msl/robot_sim/dataset.hpp"
 #include "msl/scene/scene.hpp"
 
 namespace {
@@ -82,8 +80,8 @@ int dataset_bound(const std::string& root, int frames, double centre_sigma, doub
   const ev::DatasetInfo info = ev::load_dataset_info(root);
   const auto ball = ev::load_ball_truth((fs::path(root) / "ball0/data.csv").string());
   const auto robot = ev::load_robot_truth((fs::path(root) / "robot0/data.csv").string());
-  const auto sensors = msl::robot_sim::load_robot_dataset(root);
-  if (ball.size() < 2 || robot.size() < 2 || sensors.joints.size() < 2 || !info.T_kicker_camera)
+  const auto kicker = ev::load_kicker_samples(root);
+  if (ball.size() < 2 || robot.size() < 2 || kicker.size() < 2 || !info.T_kicker_camera)
     throw std::runtime_error(root + ": needs ball0 and robot0 truth, joints0 and cam0's T_BS");
   const te::EstimatorParams params = bound_params(cd, known_cd);
   const double r = params.physics.ball_radius_m;
@@ -94,17 +92,7 @@ int dataset_bound(const std::string& root, int frames, double centre_sigma, doub
       break;
     }
   if (!kick) throw std::runtime_error(root + ": the ball never flies in ball0/data.csv");
-  Eigen::Matrix4d m =
-      Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(info.T_kicker_camera->data());
-  msl::geometry::Pose3 mount;
-  mount.rotation = Eigen::Quaterniond(m.topLeftCorner<3, 3>()).normalized();
-  mount.translation = m.topRightCorner<3, 1>();
   const msl::geometry::PinholeCamera camera = ev::pinhole_camera(info.camera);
-  const auto interp = [](const auto& v, msl::TimeNs t, auto stamp_of) -> std::optional<std::size_t> {
-    for (std::size_t i = 1; i < v.size(); ++i)
-      if (stamp_of(v[i]) >= t && stamp_of(v[i - 1]) <= t) return i;
-    return std::nullopt;
-  };
   std::vector<ev::CrlbFrame> seen;
   te::Vector6d first = te::Vector6d::Zero();
   int after = 0;
@@ -116,25 +104,13 @@ int dataset_bound(const std::string& root, int frames, double centre_sigma, doub
     if (t <= *kick) continue;
     ++after;
     const auto b = ev::interpolate_truth(ball, t);
-    const auto ri = interp(robot, t, [](const ev::RobotTruth& x) { return x.stamp; });
-    const auto ji = interp(sensors.joints, t, [](const msl::robot_sim::JointReading& x) { return x.t; });
-    if (!b || !ri || !ji) continue;
-    const auto &r0 = robot[*ri - 1], &r1 = robot[*ri];
-    const double a = static_cast<double>(t - r0.stamp) /
-                     static_cast<double>(std::max<msl::TimeNs>(1, r1.stamp - r0.stamp));
-    msl::geometry::PlanarPose p{
-        r0.pose.x_m + a * (r1.pose.x_m - r0.pose.x_m), r0.pose.y_m + a * (r1.pose.y_m - r0.pose.y_m),
-        r0.pose.theta_rad + a * std::remainder(r1.pose.theta_rad - r0.pose.theta_rad, 2 * M_PI)};
-    const auto &j0 = sensors.joints[*ji - 1], &j1 = sensors.joints[*ji];
-    const double c =
-        static_cast<double>(t - j0.t) / static_cast<double>(std::max<msl::TimeNs>(1, j1.t - j0.t));
-    const msl::geometry::Pose3 pose =
-        msl::geometry::camera_pose_in_world(p, j0.kicker_rad + c * (j1.kicker_rad - j0.kicker_rad), mount);
-    const auto proj = sc::project_sphere(camera, pose.inverse().transform(b->position), r);
+    const auto pose = ev::true_camera_pose(info, robot, kicker, t);
+    if (!b || !pose) continue;
+    const auto proj = sc::project_sphere(camera, pose->inverse().transform(b->position), r);
     if (!proj || !camera.in_image(proj->outline_centre_px, proj->outline_radius_px)) continue;
     if (seen.empty()) first << b->position, b->velocity;
     seen.push_back(
-        {t, pose, proj->outline_centre_px.x(), proj->outline_centre_px.y(), proj->outline_radius_px});
+        {t, *pose, proj->outline_centre_px.x(), proj->outline_centre_px.y(), proj->outline_radius_px});
   }
   const auto bound = ev::landing_crlb(seen, first, camera, params, centre_sigma, radius_sigma);
   print_bound(1, static_cast<double>(*kick - ball.front().stamp) * 1e-9, after, bound, seen.size(), known_cd);

@@ -149,6 +149,40 @@ std::vector<RobotTruth> load_robot_truth(const std::string& path) {
   return out;
 }
 
+std::vector<KickerSample> load_kicker_samples(const std::string& root) {
+  std::vector<KickerSample> out;
+  try {
+    for (const auto& j : robot_sim::load_robot_dataset(root).joints) out.push_back({j.t, j.kicker_rad});
+  } catch (const robot_sim::DatasetError& e) {
+    throw DatasetError(e.what());
+  }
+  return out;
+}
+
+std::optional<geometry::Pose3> true_camera_pose(const DatasetInfo& info, const std::vector<RobotTruth>& robot,
+                                                const std::vector<KickerSample>& kicker, TimeNs t) {
+  if (robot.size() < 2 || kicker.size() < 2 || !info.T_kicker_camera) return std::nullopt;
+  const auto r = std::lower_bound(robot.begin(), robot.end(), t,
+                                  [](const RobotTruth& a, TimeNs v) { return a.stamp < v; });
+  const auto k = std::lower_bound(kicker.begin(), kicker.end(), t,
+                                  [](const KickerSample& a, TimeNs v) { return a.stamp < v; });
+  if (r == robot.begin() || r == robot.end() || k == kicker.begin() || k == kicker.end()) return std::nullopt;
+  const RobotTruth &r0 = *(r - 1), &r1 = *r;
+  const double a = static_cast<double>(t - r0.stamp) / static_cast<double>(r1.stamp - r0.stamp);
+  geometry::PlanarPose p;
+  p.x_m = r0.pose.x_m + a * (r1.pose.x_m - r0.pose.x_m);
+  p.y_m = r0.pose.y_m + a * (r1.pose.y_m - r0.pose.y_m);
+  p.theta_rad = r0.pose.theta_rad + a * std::remainder(r1.pose.theta_rad - r0.pose.theta_rad, 2.0 * M_PI);
+  const KickerSample &k0 = *(k - 1), &k1 = *k;
+  const double b = static_cast<double>(t - k0.stamp) / static_cast<double>(k1.stamp - k0.stamp);
+  const Eigen::Matrix4d m =
+      Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(info.T_kicker_camera->data());
+  geometry::Pose3 mount;
+  mount.rotation = Eigen::Quaterniond(m.topLeftCorner<3, 3>()).normalized();
+  mount.translation = m.topRightCorner<3, 1>();
+  return geometry::camera_pose_in_world(p, k0.angle_rad + b * (k1.angle_rad - k0.angle_rad), mount);
+}
+
 bool ball_in_flight(const BallTruth& s, double ball_radius_m) {
   const bool on_floor = s.position.z() <= ball_radius_m + 1e-3;
   return !(on_floor && std::abs(s.velocity.z()) < 1e-3);
@@ -244,36 +278,9 @@ RunResult run_dataset(const std::string& root, const OfflineConfig& config) {
     }
   };
 
-  // The true camera pose at a stamp: robot0 truth and the kicker joint interpolated, through the mount
-  // (paper eq. 1-2); none without robot truth, joints or a mount.
-  geometry::Pose3 mount;
-  if (run.info.T_kicker_camera) {
-    Eigen::Matrix4d m =
-        Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(run.info.T_kicker_camera->data());
-    mount.rotation = Eigen::Quaterniond(m.topLeftCorner<3, 3>()).normalized();
-    mount.translation = m.topRightCorner<3, 1>();
-  }
-  const auto true_camera_pose = [&](TimeNs t) -> std::optional<geometry::Pose3> {
-    if (run.robot_truth.size() < 2 || sensors.joints.size() < 2 || !run.info.T_kicker_camera)
-      return std::nullopt;
-    auto r = std::lower_bound(run.robot_truth.begin(), run.robot_truth.end(), t,
-                              [](const RobotTruth& a, TimeNs v) { return a.stamp < v; });
-    auto j = std::lower_bound(sensors.joints.begin(), sensors.joints.end(), t,
-                              [](const robot_sim::JointReading& a, TimeNs v) { return a.t < v; });
-    if (r == run.robot_truth.begin() || r == run.robot_truth.end() || j == sensors.joints.begin() ||
-        j == sensors.joints.end())
-      return std::nullopt;
-    const RobotTruth &r0 = *(r - 1), &r1 = *r;
-    const double a = static_cast<double>(t - r0.stamp) / static_cast<double>(r1.stamp - r0.stamp);
-    geometry::PlanarPose p;
-    p.x_m = r0.pose.x_m + a * (r1.pose.x_m - r0.pose.x_m);
-    p.y_m = r0.pose.y_m + a * (r1.pose.y_m - r0.pose.y_m);
-    p.theta_rad = r0.pose.theta_rad + a * std::remainder(r1.pose.theta_rad - r0.pose.theta_rad, 2.0 * M_PI);
-    const auto &j0 = *(j - 1), &j1 = *j;
-    const double b = static_cast<double>(t - j0.t) / static_cast<double>(j1.t - j0.t);
-    const double kicker = j0.kicker_rad + b * (j1.kicker_rad - j0.kicker_rad);
-    return geometry::camera_pose_in_world(p, kicker, mount);
-  };
+  std::vector<KickerSample> kicker;
+  kicker.reserve(sensors.joints.size());
+  for (const auto& j : sensors.joints) kicker.push_back({j.t, j.kicker_rad});
 
   for (;;) {
     camera_driver::Frame frame;
@@ -297,7 +304,7 @@ RunResult run_dataset(const std::string& root, const OfflineConfig& config) {
     const auto pose = fuser.camera_history().lookup(frame.stamp);
     if (pose) rec.camera_position = pose->translation;
     if (pose) {
-      if (const auto truth = true_camera_pose(frame.stamp)) {
+      if (const auto truth = true_camera_pose(run.info, run.robot_truth, kicker, frame.stamp)) {
         rec.camera_rotation_error_rad =
             Eigen::AngleAxisd((truth->rotation.conjugate() * pose->rotation).normalized()).angle();
         rec.camera_position_error_m = (truth->translation - pose->translation).norm();

@@ -360,14 +360,7 @@ void TrackManager::update_track(Track& t, const Measurement& m, const Frame& fra
     return;
   }
   if (t.phase == TrackPhase::kEkf && t.ekf) {
-    const EkfUpdateResult r = t.ekf->update(m);
-    ++out->counters.ekf_updates;
-    if (!r.applied) ++out->counters.ekf_gated;
-    if (t.model.type() == MotionModelType::kDrag)
-      t.model = t.model.with_drag_coefficient(t.ekf->drag_coefficient());
-    t.last_nis = r.nis;
-    t.recent_nis.push_back(r.nis);
-    while (t.recent_nis.size() > 10) t.recent_nis.pop_front();
+    const EkfUpdateResult r = ekf_update(t, m, out);
     if (t.segment_measurements.size() < kMaxSegmentStore) t.segment_measurements.push_back(m);
     t.consecutive_high_nis = r.nis > segment_nis_threshold_ ? t.consecutive_high_nis + 1 : 0;
     if (t.consecutive_high_nis >= params_.tracker.segment_nis_count) {
@@ -544,15 +537,21 @@ void TrackManager::start_ekf(Track& t, TimeNs stamp, const std::string& why, Fra
   event(out, stamp, t, TrackEventKind::kEkf, why);
   // Measurements after the fit's last one go through the filter (and its gate).
   for (const Measurement& m : t.segment_measurements) {
-    if (m.stamp <= t.ml_last_stamp) continue;
-    const EkfUpdateResult r = t.ekf->update(m);
-    ++out->counters.ekf_updates;
-    if (!r.applied) ++out->counters.ekf_gated;
-    t.last_nis = r.nis;
-    t.recent_nis.push_back(r.nis);
+    if (m.stamp > t.ml_last_stamp) ekf_update(t, m, out);
   }
+}
+
+EkfUpdateResult TrackManager::ekf_update(Track& t, const Measurement& m, FrameOutput* out) {
+  const EkfUpdateResult r = t.ekf->update(m);
+  ++out->counters.ekf_updates;
+  if (!r.applied) ++out->counters.ekf_gated;
+  // Predictions use the track's model: keep its drag coefficient the filter's.
   if (t.model.type() == MotionModelType::kDrag)
     t.model = t.model.with_drag_coefficient(t.ekf->drag_coefficient());
+  t.last_nis = r.nis;
+  t.recent_nis.push_back(r.nis);
+  while (t.recent_nis.size() > 10) t.recent_nis.pop_front();
+  return r;
 }
 
 void TrackManager::maybe_bounce(Track& t, TimeNs stamp, FrameOutput* out) {
@@ -601,12 +600,20 @@ void TrackManager::merge_duplicates(TimeNs stamp, FrameOutput* out) {
   const auto fitted = [](const Track& t) {
     return !t.is_clutter() && !t.evicted && (t.phase == TrackPhase::kMl || t.phase == TrackPhase::kEkf);
   };
+  std::vector<std::size_t> idx;
+  std::vector<StateEstimate> est;
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     if (!fitted(tracks_[i])) continue;
-    const StateEstimate a = track_estimate(tracks_[i], stamp);
-    for (std::size_t j = i + 1; j < tracks_.size(); ++j) {
-      if (!fitted(tracks_[j]) || tracks_[i].evicted) continue;
-      const StateEstimate b = track_estimate(tracks_[j], stamp);
+    idx.push_back(i);
+    est.push_back(track_estimate(tracks_[i], stamp));
+  }
+  for (std::size_t p = 0; p < idx.size(); ++p) {
+    const std::size_t i = idx[p];
+    const StateEstimate& a = est[p];
+    for (std::size_t q = p + 1; q < idx.size(); ++q) {
+      const std::size_t j = idx[q];
+      if (tracks_[i].evicted || tracks_[j].evicted) continue;
+      const StateEstimate& b = est[q];
       const Eigen::Vector3d d = a.state.head<3>() - b.state.head<3>();
       const Eigen::Matrix3d s = a.covariance.topLeftCorner<3, 3>() + b.covariance.topLeftCorner<3, 3>();
       const Eigen::LDLT<Eigen::Matrix3d> ldlt(s);

@@ -68,6 +68,17 @@ struct RobotTruth {
 };
 std::vector<BallTruth> load_ball_truth(const std::string& path);
 std::vector<RobotTruth> load_robot_truth(const std::string& path);
+/// The kicker (upper-body) joint angle of joints0 [ns, rad].
+struct KickerSample {
+  TimeNs stamp = 0;
+  double angle_rad = 0.0;
+};
+/// joints0/data.csv's kicker column; throws DatasetError.
+std::vector<KickerSample> load_kicker_samples(const std::string& root);
+/// The true camera pose T_world_camera at t (paper eq. 1-2): robot0 truth and the kicker joint interpolated,
+/// through cam0's mount (T_BS); none without truth bracketing t, joints or a mount.
+std::optional<geometry::Pose3> true_camera_pose(const DatasetInfo& info, const std::vector<RobotTruth>& robot,
+                                                const std::vector<KickerSample>& kicker, TimeNs t);
 /// The ball flies unless it rests or rolls: centre within 1 mm of ball_radius_m above the floor and no
 /// vertical speed (1 mm/s). The truth files carry no phase; this is the scene's Flight phase.
 bool ball_in_flight(const BallTruth& s, double ball_radius_m);

@@ -200,6 +200,7 @@ class TrackManager {
   void try_ml(Track& t, const Frame& frame, FrameOutput* out);
   void reject(Track& t, const Rejection& r, TimeNs stamp, FrameOutput* out);
   void start_ekf(Track& t, TimeNs stamp, const std::string& why, FrameOutput* out);
+  EkfUpdateResult ekf_update(Track& t, const Measurement& m, FrameOutput* out);
   void maybe_bounce(Track& t, TimeNs stamp, FrameOutput* out);
   void new_segment_from_recent(Track& t, int count, const geometry::Pose3& pose, TimeNs stamp,
                                const char* why, FrameOutput* out);
