@@ -2,7 +2,7 @@
 source: synthetic            # v4l2 | video | dataset | synthetic
 v4l2: {device: /dev/video0, width: 640, height: 480, fps: 30.0, exposure_s: 0.0}
 video: {path: "", timestamps: ""}   # timestamps: ns per line (or "stamp,name"), one per frame
-dataset: {path: "", pace: recorded}
+dataset: {path: "", pace: recorded, rebase: true}   # rebase: stamps onto time_zero_ns, as robot_sim's
 synthetic:                   # frames go out at stamp + delivery_delay_s (a camera's exposure end + readout)
   scenario: config/scenarios/keeper_lob.yaml
   prerender_max_mb: 512.0    # whole scenario rendered at start when it fits (no renderer CPU while streaming)

@@ -1,7 +1,8 @@
 # msl_nav_fuser: planar EKF (x, y, theta, v, omega, gyro bias) fusing wheel odometry and the gyro; publishes /odom
 # and /tf (world -> base_link -> kicker -> camera) at the IMU rate. Same keys and defaults as
 # components/nav_fuser/include/msl/nav_fuser/params.hpp and node/nav_fuser_params.hpp (`msl_nav_fuser --help`).
-scenario_path: ""            # set to config/scenarios/<name>.yaml to start where robot_sim's robot starts
+robot: ""                    # a robot description (config/robots/*.yaml) or dataset folder: wheels, gyro noise,
+                             # joint names, camera mount and start pose from it instead of the keys below
 wheels:
   radius_m: 0.05
   separation_m: 0.40

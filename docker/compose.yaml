@@ -58,9 +58,10 @@ services:
 
   nav_fuser:
     <<: *node
-    command: [msl_nav_fuser, --config, config/nav_fuser.yaml, --set, node.transport=udp,
-              --set, "node.domain_id=${MSL_DOMAIN_ID:-0}",
-              --set, "scenario_path=config/scenarios/${SCENARIO:-keeper_lob}.yaml"]
+    # The scenario's robot as a robot description first (the fuser reads no scenarios).
+    command: [sh, -c, "msl_scene_export config/scenarios/${SCENARIO:-keeper_lob}.yaml --robot-description /tmp/robot.yaml
+              && exec msl_nav_fuser --config config/nav_fuser.yaml --set node.transport=udp
+              --set node.domain_id=${MSL_DOMAIN_ID:-0} --set robot=/tmp/robot.yaml"]
 
   ball_detector:
     <<: *node

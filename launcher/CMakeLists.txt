@@ -2,12 +2,13 @@
 
 # DDS-free core: deployment model, parser and validator, supervisor state machine, command lines, output, tables.
 add_library(msl_launch_core STATIC
-  src/deployment.cpp src/variables.cpp src/supervisor.cpp src/command.cpp src/output.cpp src/status_table.cpp)
+  src/deployment.cpp src/variables.cpp src/supervisor.cpp src/command.cpp src/output.cpp src/status_table.cpp
+  src/param_check.cpp)
 target_include_directories(msl_launch_core PUBLIC include)
 target_link_libraries(msl_launch_core PUBLIC yaml-cpp)
 
 # POSIX process handling (fork/exec, process groups, signalfd, poll loop); still no DDS.
-add_library(msl_launch_posix STATIC src/spawn.cpp src/runner.cpp)
+add_library(msl_launch_posix STATIC src/spawn.cpp src/runner.cpp src/run_commands.cpp)
 target_link_libraries(msl_launch_posix PUBLIC msl_launch_core Threads::Threads)
 
 if(MSL_WITH_DDS)

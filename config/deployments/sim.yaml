@@ -13,10 +13,19 @@ variables:
   # Scenario time zero, shared by the renderer and robot_sim: the launch time plus a margin in which every
   # process starts and matches, so the first kick is seen by a running pipeline.
   START_MARGIN_S: "5"
-  # One file per run; camera images are left out to keep a run at a few MB (remove the exclude to keep them).
+  # One file per run; camera images are left out to keep a run at a few MB (RECORD_EXCLUDE below).
   RECORDING: /tmp/msl/recordings/sim-${LAUNCH_TIME_NS}.mcap
+  # Camera images are recorded only when asked: --set RECORD_EXCLUDE= (empty) keeps them, for replay.yaml.
+  RECORD_EXCLUDE: /camera/image_raw
+  ROBOT_FILE: /tmp/msl/sim-${LAUNCH_TIME_NS}-robot.yaml
 
 processes:
+  # The simulated robot as a robot description (config/robots form): the production nodes read no scenarios.
+  - name: robot_description
+    executable: msl_scene_export
+    args: ["${DEPLOYMENT_DIR}/../scenarios/${SCENARIO}.yaml", --robot-description, "${ROBOT_FILE}"]
+    node_options: false
+
   - name: robot_sim
     executable: msl_robot_sim
     config: ../robot_sim.yaml
@@ -40,7 +49,8 @@ processes:
   - name: nav_fuser
     executable: msl_nav_fuser
     config: ../nav_fuser.yaml
-    params: {scenario_path: "${DEPLOYMENT_DIR}/../scenarios/${SCENARIO}.yaml"}
+    params: {robot: "${ROBOT_FILE}"}
+    depends_on: {robot_description: completed}
     respawn: {policy: on-failure, max_retries: 3}
 
   - name: ball_detector
@@ -61,7 +71,7 @@ processes:
     config: ../recorder.yaml
     params:
       output: "${RECORDING}"
-      exclude: [/camera/image_raw]
+      exclude: ["${RECORD_EXCLUDE}"]
     stop_timeout_s: 10          # closing the file writes its index and summary
 
   # Judges /ball/tracks against /sim/ball_truth and prints the table when the run stops.

@@ -16,6 +16,7 @@
 #include "health_monitor.hpp"
 #include "msl/launcher/command.hpp"
 #include "msl/launcher/deployment.hpp"
+#include "msl/launcher/param_check.hpp"
 #include "msl/launcher/runner.hpp"
 #include "msl/launcher/status_table.hpp"
 #include "msl/launcher/supervisor.hpp"
@@ -31,7 +32,8 @@ const char* kUsage =
 Starts the processes of a deployment file in dependency order and supervises them.
   DEPLOYMENT        a file, or a name in config/deployments (sim, robot, dataset, replay, demo); default: sim
   --set key=value   a variable (${key} in the file), or a global: name, namespace, domain_id, dds_profile, log_dir
-  --dry-run         validate and print the plan (commands, environment, order); start nothing
+  --dry-run         validate (the file, then each node's parameters with its --check-params) and print the
+                    plan (commands, environment, order); start nothing
   --duration D      stop after D (10s, 500ms, 2m) as if SIGINT had been received
   --status          print the status table of the deployment running with the same log_dir, then exit
   --no-color        no ANSI colours (also when NO_COLOR is set or stdout is not a terminal)
@@ -163,6 +165,10 @@ int main(int argc, char** argv) {
   search.getenv = environment;
   std::vector<Diagnostic> errors = loaded.errors;
   if (errors.empty()) errors = validate_environment(d, search);  // a broken file has no trustworthy paths
+  // Each node checks its own config + params (its schema, its files), so a misspelt key stops the start here
+  // instead of in a respawn loop.
+  if (errors.empty())
+    errors = check_parameters(d, [](const std::vector<Command>& c) { return run_commands(c, 20.0); });
 
   if (args.dry_run && loaded.errors.empty()) std::cout << format_plan(d);
   for (const auto& e : errors) std::cerr << e.text() << "\n";
@@ -172,6 +178,16 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (args.dry_run) return 0;
+  // ${LAUNCH_TIME_NS} is a time base the processes share (a scenario's time zero after a start margin): take
+  // it now, after the checks, so they do not eat the margin.
+  load.launch_time_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            std::chrono::system_clock::now().time_since_epoch())
+                            .count();
+  loaded = load_deployment(path, load);
+  if (!loaded.errors.empty() || !validate_environment(d, search).empty()) {
+    std::cerr << "msl-launch: " << path << " changed while it was checked; nothing started\n";
+    return 2;
+  }
 
   Supervisor supervisor(d);
   RunOptions options;

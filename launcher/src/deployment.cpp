@@ -205,7 +205,7 @@ class Parser {
 
   // Component parameters: nested maps become dotted keys, sequences flow YAML, like msl::params --set.
   void params(const YAML::Node& n, const std::string& prefix, int line, const std::string& key,
-              std::vector<std::pair<std::string, std::string>>* out) {
+              std::vector<std::pair<std::string, std::string>>* out, std::vector<int>* lines) {
     if (!n.IsMap()) {
       error(line, key, "expected a map of parameter: value");
       return;
@@ -214,7 +214,7 @@ class Parser {
       const std::string name = prefix.empty() ? kv.first.Scalar() : prefix + "." + kv.first.Scalar();
       const int l = line_of(kv.first);
       if (kv.second.IsMap()) {
-        params(kv.second, name, l, key, out);
+        params(kv.second, name, l, key, out, lines);
       } else if (kv.second.IsSequence()) {
         std::string flow = "[";
         for (const auto& e : kv.second) {
@@ -222,8 +222,10 @@ class Parser {
           if (t) flow += (flow.size() > 1 ? ", " : "") + *t;
         }
         out->emplace_back(name, flow + "]");
+        lines->push_back(l);
       } else if (auto t = text(kv.second, l, key + "." + name)) {
         out->emplace_back(name, *t);
+        lines->push_back(l);
       }
     }
   }
@@ -375,7 +377,7 @@ ProcessSpec parse_process(Parser& p, const YAML::Node& n, const std::string& dir
     } else if (k == "config") {
       if (auto t = p.text(v, l, key)) s.config = absolute_in(dir, *t);
     } else if (k == "params") {
-      p.params(v, "", l, key, &s.params);
+      p.params(v, "", l, key, &s.params, &s.param_lines);
     } else if (k == "env") {
       s.env = p.env_map(v, l, key);
     } else if (k == "working_dir") {

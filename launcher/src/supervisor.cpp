@@ -297,6 +297,13 @@ void Supervisor::on_exit(std::size_t i, ExitStatus status, TimePoint now) {
 
   if (ran_s >= spec.respawn.reset_after_s) s.consecutive_respawns = 0;
   const bool failed = !status.success();
+  // Exit code 2 of an msl node is a configuration error: the same configuration fails the same way again.
+  if (spec.node_options && !status.signaled && status.code == kConfigurationErrorExit) {
+    fail(i, ProcessState::kFailed,
+         "configuration error (exit code 2) after " + fixed(ran_s) + " s; not respawned, see its log");
+    ended_for_good(i, now);
+    return;
+  }
   const bool respawn = spec.respawn.policy == RespawnPolicy::kAlways ||
                        (spec.respawn.policy == RespawnPolicy::kOnFailure && failed);
   if (!respawn) {

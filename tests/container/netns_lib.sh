@@ -187,8 +187,9 @@ pipeline_start() {
   netns_run est "$WORK/est.out" "$WORK/est.err" "$bin/msl_trajectory_estimator" \
     --config "$cfg/trajectory_estimator.yaml" "${common[@]}"
   PID_EST=$!
+  "$bin/msl_scene_export" "$scenario" --robot-description "$WORK/robot.yaml" || return 1
   netns_run nav "$WORK/nav.out" "$WORK/nav.err" "$bin/msl_nav_fuser" --config "$cfg/nav_fuser.yaml" "${common[@]}" \
-    --set scenario_path="$scenario"
+    --set robot="$WORK/robot.yaml"
   PID_NAV=$!
   netns_run det "$WORK/det.out" "$WORK/det.err" "$bin/msl_ball_detector" --config "$cfg/ball_detector.yaml" \
     "${common[@]}"

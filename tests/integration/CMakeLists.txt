@@ -6,6 +6,7 @@ add_test(NAME integration.image_throughput_default COMMAND ${here}/image_through
 add_test(NAME integration.image_throughput_udp COMMAND ${here}/image_throughput.sh ${bin} udp 62)
 add_test(NAME integration.param_errors COMMAND ${here}/param_errors.sh ${bin} ${CMAKE_SOURCE_DIR}/tests/data/params)
 add_test(NAME integration.sigint COMMAND ${here}/sigint.sh ${bin} 63)
+add_test(NAME integration.no_scene_symbols COMMAND ${here}/no_scene_symbols.sh ${bin})
 # The /dev/shm comparison needs no other DDS process starting or stopping meanwhile.
 set_tests_properties(integration.sigint PROPERTIES RUN_SERIAL TRUE)
 # Best-effort frames: keep the CPU free of other tests while counting.
@@ -35,6 +36,9 @@ add_subdirectory(eval)
 
 # End to end per shipped scenario: live thresholds and live vs offline.
 add_subdirectory(e2e)
+
+# Every file in config/deployments started by a test.
+add_subdirectory(deployments)
 
 # camera_driver's video source as a real process (domain 80), ball_detector alongside with camera_info.
 add_subdirectory(camera)

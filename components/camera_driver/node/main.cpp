@@ -9,9 +9,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <stdexcept>
 #include <thread>
 
 #include "msl/camera_driver/camera_driver.hpp"
+#include "msl/camera_driver/synthetic_source.hpp"
 #include "msl/common/node.hpp"
 #include "msl/common/ros_time.hpp"
 #include "msl/common/signals.hpp"
@@ -31,6 +34,7 @@ struct DriverParams {
   std::string video_timestamps;
   std::string dataset_path;
   std::string dataset_pace = "recorded";
+  bool dataset_rebase = true;
   std::string scenario = "config/scenarios/keeper_lob.yaml";
   std::int64_t time_zero_ns = 0;
   double time_zero_delay_s = 0.0;
@@ -92,6 +96,9 @@ int main(int argc, char** argv) {
   params.declare("dataset.path", &p.dataset_path, "DATASET.md folder (root or cam0)");
   params.declare("dataset.pace", &p.dataset_pace, "recorded = original pace, fast = as fast as possible")
       .choices({"recorded", "fast"});
+  params.declare("dataset.rebase", &p.dataset_rebase,
+                 "restamp images onto time_zero_ns + (stamp - first image), and play them at that wall time "
+                 "(robot_sim's dataset_rebase: one time base for a dataset's camera and robot data)");
   params.declare("synthetic.scenario", &p.scenario, "scenario YAML for the synthetic renderer");
   params
       .declare("synthetic.prerender_max_mb", &p.synthetic_prerender_max_mb,
@@ -130,7 +137,21 @@ int main(int argc, char** argv) {
   params.declare("wait_timeout_s", &p.wait_timeout_s, "give up waiting for subscribers after [s] (exit 1)")
       .range(0.1, 3600);
   msl::runtime::NodeOptions options;
-  if (auto code = msl::runtime::load_parameters(argc, argv, params, &options)) return *code;
+  // What each source needs, checked before anything is opened (also by `--check-params`).
+  const auto check = [&p] {
+    auto need_file = [](const std::string& key, const std::string& path) {
+      if (path.empty()) throw std::invalid_argument("key '" + key + "': required by this source");
+      std::error_code ec;
+      if (!std::filesystem::exists(path, ec))
+        throw std::invalid_argument("key '" + key + "': no such file or folder: " + path);
+    };
+    if (p.source == "video") need_file("video.path", p.video_path);
+    if (p.source == "video" && !p.video_timestamps.empty()) need_file("video.timestamps", p.video_timestamps);
+    if (p.source == "dataset") need_file("dataset.path", p.dataset_path);
+    if (p.source == "synthetic") need_file("synthetic.scenario", p.scenario);
+    if (!p.calibration_file.empty()) need_file("calibration_file", p.calibration_file);
+  };
+  if (auto code = msl::runtime::load_parameters(argc, argv, params, &options, check)) return *code;
 
   const msl::TimeNs time_zero = (p.time_zero_ns > 0 ? p.time_zero_ns : msl::runtime::Node::now()) +
                                 msl::from_seconds(p.time_zero_delay_s);
@@ -144,13 +165,17 @@ int main(int argc, char** argv) {
     if (p.source == "synthetic") {
       cv::setNumThreads(p.synthetic_render_threads);
       source = cd::make_synthetic_source(p.scenario, time_zero,
-                                         static_cast<std::size_t>(p.synthetic_prerender_max_mb * 1048576.0));
+                                         static_cast<std::size_t>(p.synthetic_prerender_max_mb * 1048576.0),
+                                         [&signals] { return signals.received() != 0; });
     }
     calibration =
         p.calibration_file.empty() ? source->calibration() : cd::load_opencv_calibration(p.calibration_file);
+  } catch (const cd::Cancelled&) {
+    return 0;  // SIGINT while rendering the scenario
   } catch (const std::exception& e) {
     std::fprintf(stderr, "camera_driver: startup error: %s\n", e.what());
-    return 1;
+    // A device may come back (respawn); a file that does not load will not.
+    return p.source == "v4l2" ? 1 : msl::runtime::kConfigurationErrorExit;
   }
 
   msl::runtime::Node node(options);
@@ -196,7 +221,14 @@ int main(int argc, char** argv) {
   // Dataset and video stamps are on their own clock: play them at their pace relative to the first one.
   std::optional<msl::TimeNs> offset;
   if (p.source == "synthetic") offset = 0;
-  const msl::TimeNs frame_period = msl::from_seconds(1.0 / 30.0);
+  // Rebased dataset: image k goes out (and is stamped) at time_zero + (t_k - t_0).
+  msl::TimeNs restamp = 0;
+  if (p.source == "dataset" && p.dataset_rebase) {
+    if (const auto first = source->next_stamp()) offset = restamp = time_zero - *first;
+  }
+  // The source's own frame interval (its stamps), until two stamps are known the V4L2 rate.
+  msl::TimeNs frame_period = msl::from_seconds(1.0 / p.fps);
+  std::optional<msl::TimeNs> previous_due;
   sensor_msgs::msg::Image image;
   cd::Frame frame;
   double backoff = p.retry_initial_s;
@@ -205,6 +237,9 @@ int main(int argc, char** argv) {
       const auto due = source->next_stamp();
       if (due) {
         if (!offset) offset = msl::runtime::Node::now() - *due;
+        if (previous_due && *due > *previous_due && *due - *previous_due < msl::from_seconds(1.0))
+          frame_period = *due - *previous_due;
+        previous_due = due;
         // Synthetic: start rendering a frame period ahead; the frame goes out at its delivery time below.
         const msl::TimeNs lead = p.source == "synthetic" ? frame_period : 0;
         const msl::TimeNs wait = *due + *offset - lead - msl::runtime::Node::now();
@@ -229,6 +264,7 @@ int main(int argc, char** argv) {
              w = deliver - msl::runtime::Node::now())
           node.spin_once(std::chrono::nanoseconds(std::min<msl::TimeNs>(w, 50'000'000)));
       }
+      frame.stamp += restamp;
       fill_image(frame, p.frame_id, &image);
       if (!image_pub->publish(image)) diag.increment("frames_dropped");
       diag.increment("frames_published");

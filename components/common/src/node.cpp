@@ -90,17 +90,21 @@ void declare_node_options(params::ParameterSet& params, NodeOptions* o) {
       .range(0.05, 60.0);
 }
 
-std::optional<int> load_parameters(int argc, char** argv, params::ParameterSet& params,
-                                   NodeOptions* options) {
+std::optional<int> load_parameters(int argc, char** argv, params::ParameterSet& params, NodeOptions* options,
+                                   const std::function<void()>& finish) {
   if (options->name.empty()) options->name = params.component();
   declare_node_options(params, options);
   std::vector<std::string> overrides;
   std::string config;
+  bool check_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
-      std::cout << "usage: " << argv[0] << " [--config FILE] [--set key=value]...\n\n" << params.help();
+      std::cout << "usage: " << argv[0] << " [--config FILE] [--set key=value]... [--check-params]\n\n"
+                << params.help();
       return 0;
+    } else if (arg == "--check-params") {
+      check_only = true;
     } else if ((arg == "--config" || arg == "--set") && i + 1 < argc) {
       (arg == "--config" ? config = argv[++i] : overrides.emplace_back(argv[++i]));
     } else if (arg.rfind("--config=", 0) == 0) {
@@ -109,16 +113,24 @@ std::optional<int> load_parameters(int argc, char** argv, params::ParameterSet& 
       overrides.push_back(arg.substr(6));
     } else {
       std::cerr << params.component() << ": unknown argument '" << arg << "' (see --help)\n";
-      return 2;
+      return kConfigurationErrorExit;
     }
   }
   try {
     if (!config.empty()) params.load_file(config);
     for (const auto& o : overrides) params.apply_override(o);
     params.check_required();
+    if (finish) finish();
   } catch (const params::ParameterError& e) {
     std::cerr << "configuration error: " << e.what() << "\n";
-    return 2;
+    return kConfigurationErrorExit;
+  } catch (const std::exception& e) {
+    std::cerr << "configuration error: " << params.component() << ": " << e.what() << "\n";
+    return kConfigurationErrorExit;
+  }
+  if (check_only) {
+    std::cout << params.component() << ": parameters ok\n";
+    return 0;
   }
   return std::nullopt;
 }

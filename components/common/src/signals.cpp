@@ -30,7 +30,9 @@ SignalWatcher::~SignalWatcher() {
 }
 
 SignalWatcher::Registration SignalWatcher::on_signal(std::function<void(int)> callback) {
-  set_callback(std::move(callback));
+  set_callback(callback);
+  // A signal received before anyone listened (mid start-up) still stops the process.
+  if (const int sig = received_.load(); sig != 0 && callback) callback(sig);
   return Registration(this);
 }
 

@@ -17,9 +17,7 @@
 #include "msl/evaluation/html_report.hpp"
 #include "msl/evaluation/offline_metrics.hpp"
 #include "msl/evaluation/offline_run.hpp"
-#include "msl/scene/scenario.hpp"
 #include "nav_fuser_params.hpp"
-#include "scenario_params.hpp"
 
 namespace fs = std::filesystem;
 
@@ -128,7 +126,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "msl-eval: %s\n", e.what());
     return 2;
   }
-  msl::nav_fuser::finalize(&nav);
+  try {
+    msl::nav_fuser::finalize(&nav);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "msl-eval: nav_fuser.robot: %s\n", e.what());
+    return 2;
+  }
   msl::trajectory_estimator::finish_estimator_params(estimator_node, &estimator);
 
   msl::evaluation::OfflineConfig config;
@@ -136,8 +139,6 @@ int main(int argc, char** argv) {
   config.detector_calibrated = detector.use_camera_info;
   config.estimator = estimator;
   try {
-    if (!nav.scenario_path.empty())
-      msl::nav_fuser::apply_scenario(msl::scene::load_scenario(nav.scenario_path), &nav.core);
     config.nav = nav.core;
     msl::evaluation::apply_dataset(msl::evaluation::load_dataset_info(dataset), &config.nav);
   } catch (const std::exception& e) {

@@ -58,21 +58,14 @@ int main(int argc, char** argv) {
       .range(0, INT64_MAX);
   params.declare("time_zero_delay_s", &time_zero_delay_s, "added to time_zero_ns [s]").range(0, 3600);
   msl::runtime::NodeOptions options;
-  if (auto code = msl::runtime::load_parameters(argc, argv, params, &options)) return *code;
-  msl::evaluation::FlightEvaluator evaluator(match_radius_m);  // outlive the node whose callbacks use them
   std::unique_ptr<msl::scene::SceneSimulator> scene;
-  if (!scenario_path.empty()) {
-    if (time_zero_ns <= 0) {
-      std::fprintf(stderr, "sim_report: time_zero_ns: required (> 0) with scenario_path\n");
-      return 2;
-    }
-    try {
-      scene = std::make_unique<msl::scene::SceneSimulator>(msl::scene::load_scenario(scenario_path));
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "sim_report: scenario_path: %s\n", e.what());
-      return 2;
-    }
-  }
+  const auto finish = [&] {
+    if (scenario_path.empty()) return;
+    if (time_zero_ns <= 0) throw std::invalid_argument("key 'time_zero_ns': required (> 0) with scenario_path");
+    scene = std::make_unique<msl::scene::SceneSimulator>(msl::scene::load_scenario(scenario_path));
+  };
+  if (auto code = msl::runtime::load_parameters(argc, argv, params, &options, finish)) return *code;
+  msl::evaluation::FlightEvaluator evaluator(match_radius_m);  // outlive the node whose callbacks use them
   const msl::TimeNs time_zero = time_zero_ns + msl::from_seconds(time_zero_delay_s);
   std::vector<std::pair<msl::TimeNs, bool>> detections;  // (image stamp, ball among the candidates)
   msl::runtime::Node node(options);

@@ -3,10 +3,8 @@
 
 #include "msl/common/node.hpp"
 #include "msl/common/signals.hpp"
-#include "msl/scene/scenario.hpp"
 #include "nav_fuser_node.hpp"
 #include "nav_fuser_params.hpp"
-#include "scenario_params.hpp"
 
 int main(int argc, char** argv) {
   msl::runtime::SignalWatcher signals;
@@ -15,16 +13,8 @@ int main(int argc, char** argv) {
   msl::nav_fuser::declare_parameters(params, &p);
   msl::runtime::NodeOptions options;
   options.name = "nav_fuser";
-  if (auto code = msl::runtime::load_parameters(argc, argv, params, &options)) return *code;
-  msl::nav_fuser::finalize(&p);
-  if (!p.scenario_path.empty()) {
-    try {
-      msl::nav_fuser::apply_scenario(msl::scene::load_scenario(p.scenario_path), &p.core);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "nav_fuser: %s\n", e.what());
-      return 2;
-    }
-  }
+  const auto finish = [&p] { msl::nav_fuser::finalize(&p); };
+  if (auto code = msl::runtime::load_parameters(argc, argv, params, &options, finish)) return *code;
 
   msl::runtime::Node node(options);
   const auto on_signal = signals.on_signal([&node](int) { node.request_shutdown(); });

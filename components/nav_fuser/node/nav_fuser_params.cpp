@@ -77,8 +77,9 @@ void declare_parameters(params::ParameterSet& s, NavFuserNodeParams* p) {
   s.declare("joints.left_wheel", &p->joints.left_wheel, "JointState name of the left wheel");
   s.declare("joints.right_wheel", &p->joints.right_wheel, "JointState name of the right wheel");
   s.declare("joints.kicker", &p->joints.kicker, "JointState name of the upper-body joint");
-  s.declare("scenario_path", &p->scenario_path,
-            "take initial pose, wheels, IMU noise and camera mount from this scenario ('' = from this file)");
+  s.declare("robot", &p->robot,
+            "robot description (config/robots/*.yaml) or dataset folder: wheels, gyro noise, joint names, camera "
+            "mount and start pose from it ('' = the keys of this file)");
   s.declare("publish_tf", &p->publish_tf, "publish /tf");
   s.declare("publish_odom", &p->publish_odom, "publish /odom");
 }
@@ -86,6 +87,25 @@ void declare_parameters(params::ParameterSet& s, NavFuserNodeParams* p) {
 void finalize(NavFuserNodeParams* p) {
   if (p->T_kicker_camera.size() == 16)
     std::copy(p->T_kicker_camera.begin(), p->T_kicker_camera.end(), p->core.camera.T_kicker_camera.begin());
+  if (!p->robot.empty()) apply_robot(robot_description::load_robot_description(p->robot), p);
+}
+
+void apply_robot(const robot_description::RobotDescription& r, NavFuserNodeParams* p) {
+  NavFuserParams& c = p->core;
+  c.wheels.radius_m = r.wheels.radius_m;
+  c.wheels.separation_m = r.wheels.separation_m;
+  c.wheels.encoder_ticks_per_rev = r.wheels.encoder_ticks_per_rev;
+  c.gyro.noise_density = r.imu.gyroscope_noise_density;
+  c.gyro.bias_random_walk = r.imu.gyroscope_random_walk;
+  p->joints.left_wheel = r.joints.left_wheel;
+  p->joints.right_wheel = r.joints.right_wheel;
+  p->joints.kicker = r.joints.kicker;
+  c.camera.T_kicker_camera = r.camera.T_kicker_camera;
+  if (r.start) {
+    c.initial.x_m = r.start->x_m;
+    c.initial.y_m = r.start->y_m;
+    c.initial.theta_rad = r.start->theta_rad;
+  }
 }
 
 }  // namespace msl::nav_fuser

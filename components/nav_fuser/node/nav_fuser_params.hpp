@@ -7,6 +7,7 @@
 
 #include "msl/common/params.hpp"
 #include "msl/nav_fuser/params.hpp"
+#include "msl/robot_description/robot_description.hpp"
 
 namespace msl::nav_fuser {
 
@@ -32,13 +33,17 @@ struct NavFuserNodeParams {
   bool publish_tf = true;               ///< /tf world->base_link->kicker->camera at every output
   bool publish_odom = true;             ///< /odom at every output
   std::vector<double> T_kicker_camera;  ///< YAML `camera.T_kicker_camera`; copied into core by finalize()
-  std::string scenario_path;  ///< non-empty: initial pose, wheel geometry, IMU noise and camera mount are
-                              ///< taken from this scenario (the file robot_sim and the synthetic camera use)
+  std::string robot;  ///< robot description file or dataset folder: wheels, gyro noise, joint names, camera
+                      ///< mount and (when it says) the start pose come from it instead of the keys here
 };
 
 /// Declares every key bound to *p (defaults: the structs').
 void declare_parameters(params::ParameterSet& set, NavFuserNodeParams* p);
-/// After loading: copies the vector-typed keys into the core struct.
+/// After loading: copies the vector-typed keys into the core struct, then applies `robot` when given (throws
+/// robot_description::DescriptionError).
 void finalize(NavFuserNodeParams* p);
+/// What the nav fuser takes from a robot description: wheel geometry and encoders, gyro noise, joint names,
+/// camera mount, and the start pose when the description has one.
+void apply_robot(const robot_description::RobotDescription& robot, NavFuserNodeParams* p);
 
 }  // namespace msl::nav_fuser

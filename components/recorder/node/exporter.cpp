@@ -26,9 +26,7 @@
 #include <stdexcept>
 
 #include "msl/common/params.hpp"
-#include "msl/scene/scenario.hpp"
 #include "nav_fuser_params.hpp"
-#include "scenario_params.hpp"
 
 namespace msl::recorder {
 
@@ -553,17 +551,14 @@ SensorConfig load_sensor_config(const std::string& path) {
   } catch (const params::ParameterError& e) {
     throw std::runtime_error(e.what());
   }
-  nav_fuser::finalize(&p);
+  try {
+    nav_fuser::finalize(&p);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": robot: " + e.what());
+  }
   SensorConfig c;
   c.source = "nav fuser config " + path;
-  if (!p.scenario_path.empty()) {
-    try {
-      nav_fuser::apply_scenario(scene::load_scenario(p.scenario_path), &p.core);
-    } catch (const std::exception& e) {
-      throw std::runtime_error(path + ": scenario_path: " + e.what());
-    }
-    c.source += " with its scenario " + p.scenario_path;
-  }
+  if (!p.robot.empty()) c.source += " with its robot " + p.robot;
   c.wheel_radius_m = p.core.wheels.radius_m;
   c.wheel_separation_m = p.core.wheels.separation_m;
   c.encoder_ticks_per_rev = p.core.wheels.encoder_ticks_per_rev;

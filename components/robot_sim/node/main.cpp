@@ -79,25 +79,21 @@ int main(int argc, char** argv) {
   msl::params::ParameterSet params("robot_sim");
   msl::robot_sim::declare_parameters(params, &p);
   msl::runtime::NodeOptions options;
-  if (auto code = msl::runtime::load_parameters(argc, argv, params, &options)) return *code;
-
-  // Sources (before DDS: a bad file ends the process with its reason).
+  // Sources (before DDS, also by --check-params: a bad file ends the process with its reason).
   std::shared_ptr<const msl::scene::SceneSimulator> scene;
   std::unique_ptr<msl::robot_sim::SensorSimulator> sensors;
   msl::robot_sim::RobotDataset dataset;
   msl::robot_sim::SensorParams sp;
-  try {
+  const auto load_source = [&] {
     if (p.source == "scenario") {
       scene = std::make_shared<const msl::scene::SceneSimulator>(msl::scene::load_scenario(p.scenario_path));
       sp = msl::robot_sim::sensor_params_from(scene->scenario(), p.encoder_ticks_per_rev);
     } else if (p.source == "dataset") {
-      if (p.dataset_path.empty()) throw std::runtime_error("dataset_path: required for source = dataset");
+      if (p.dataset_path.empty()) throw std::runtime_error("key 'dataset_path': required for source = dataset");
       dataset = msl::robot_sim::load_robot_dataset(p.dataset_path);
     }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "robot_sim: %s\n", e.what());
-    return 2;
-  }
+  };
+  if (auto code = msl::runtime::load_parameters(argc, argv, params, &options, load_source)) return *code;
   sp.joint_rate_hz = p.joint_rate_hz;
   if (p.imu_rate_hz > 0) sp.imu_rate_hz = p.imu_rate_hz;
   sp.encoder_ticks_per_rev = p.encoder_ticks_per_rev;

@@ -1,15 +1,40 @@
 // msl_scene_export SCENARIO OUT_DIR [--duration S] [--time-zero-ns T]: writes a scenario as a dataset folder.
+// msl_scene_export SCENARIO --robot-description FILE: writes the scenario's robot (config/robots form).
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <stdexcept>
 #include <string>
 
+#include <fstream>
+
 #include "msl/scene/dataset_export.hpp"
+#include "msl/scene/robot_of_scenario.hpp"
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s SCENARIO.yaml OUT_DIR [--duration S] [--time-zero-ns T]\n", argv[0]);
+    std::fprintf(stderr,
+                 "usage: %s SCENARIO.yaml OUT_DIR [--duration S] [--time-zero-ns T]\n"
+                 "       %s SCENARIO.yaml --robot-description FILE\n",
+                 argv[0], argv[0]);
     return 2;
+  }
+  if (std::string(argv[2]) == "--robot-description") {
+    if (argc != 4) {
+      std::fprintf(stderr, "msl_scene_export: --robot-description needs FILE\n");
+      return 2;
+    }
+    try {
+      const std::string yaml = "# robot of scenario " + std::string(argv[1]) + " (msl_scene_export)\n" +
+                               msl::robot_description::to_yaml(
+                                   msl::scene::robot_description(msl::scene::load_scenario(argv[1])));
+      std::ofstream out(argv[3]);
+      if (!(out << yaml)) throw std::runtime_error(std::string("cannot write ") + argv[3]);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "msl_scene_export: %s\n", e.what());
+      return 2;
+    }
+    return 0;
   }
   double duration_s = 0.0;
   msl::TimeNs time_zero_ns = 0;

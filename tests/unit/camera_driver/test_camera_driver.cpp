@@ -9,6 +9,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "msl/camera_driver/camera_driver.hpp"
+#include "msl/camera_driver/synthetic_source.hpp"
 #include "msl/scene/dataset_export.hpp"
 #include "msl/scene/renderer.hpp"
 
@@ -60,6 +61,14 @@ TEST(SyntheticSource, StampsFollowTimeZero) {
   ASSERT_EQ(src->read(0, &f).status, cd::ReadStatus::kFrame);
   EXPECT_EQ(f.index, 2u);
   EXPECT_EQ(f.bgr.cols, 640);
+}
+
+TEST(SyntheticSource, PrerenderStopsWhenCancelled) {
+  int polls = 0;
+  EXPECT_THROW(cd::make_synthetic_source(std::string(MSL_SCENARIO_DIR) + "/keeper_lob.yaml", 0, 1u << 30,
+                                         [&polls] { return ++polls > 3; }),
+               cd::Cancelled);
+  EXPECT_EQ(polls, 4);  // three frames rendered, then it stops instead of rendering the whole scenario
 }
 
 TEST(Calibration, OpenCvYamlAndStartupErrors) {

@@ -1,5 +1,6 @@
 # DDS-free unit tests of the launcher core (no DDS, no processes).
-add_executable(test_launcher test_deployment.cpp test_supervisor.cpp test_command_output.cpp)
+add_executable(test_launcher test_deployment.cpp test_supervisor.cpp test_command_output.cpp
+  test_param_check.cpp)
 target_link_libraries(test_launcher PRIVATE msl_launch_core GTest::gtest_main)
 gtest_discover_tests(test_launcher TEST_PREFIX launcher.)
 

@@ -194,13 +194,31 @@ TEST(Supervisor, OnFailureDoesNotRespawnACleanExitButAlwaysDoes) {
   EXPECT_EQ(h.state(1), ProcessState::kBackoff);
 }
 
+TEST(Supervisor, ConfigurationErrorOfANodeIsNotRespawned) {
+  auto node = process("camera_driver");
+  node.respawn.policy = RespawnPolicy::kAlways;
+  auto script = process("script");  // not an msl node: its exit code 2 means nothing special
+  script.node_options = false;
+  script.respawn.policy = RespawnPolicy::kOnFailure;
+  Harness h(deployment({node, script}));
+  h.step();
+  h.sup.on_exit(0, ExitStatus::exited(kConfigurationErrorExit), h.now);
+  h.sup.on_exit(1, ExitStatus::exited(kConfigurationErrorExit), h.now);
+  h.step();
+  EXPECT_EQ(h.state(0), ProcessState::kFailed);
+  EXPECT_EQ(h.state(1), ProcessState::kBackoff);
+  ASSERT_FALSE(h.sup.failures().empty());
+  EXPECT_NE(h.sup.failures()[0].find("camera_driver: configuration error (exit code 2)"), std::string::npos)
+      << h.sup.failures()[0];
+}
+
 TEST(Supervisor, RequiredProcessEndsTheDeployment) {
   auto rec = process("recorder");
   rec.required = true;
   Harness h(deployment({process("camera"), rec}));
   h.step();
   h.advance(1s);
-  h.sup.on_exit(1, ExitStatus::exited(2), h.now);
+  h.sup.on_exit(1, ExitStatus::exited(3), h.now);
   h.step();
   EXPECT_TRUE(h.sup.stopping());
   EXPECT_EQ(h.log.back(), "SIGINT camera");
@@ -208,7 +226,7 @@ TEST(Supervisor, RequiredProcessEndsTheDeployment) {
   h.step();
   EXPECT_TRUE(h.sup.finished());
   ASSERT_EQ(h.sup.failures().size(), 1u);
-  EXPECT_EQ(h.sup.failures()[0], "recorder: exit code 2 after 1.0 s");
+  EXPECT_EQ(h.sup.failures()[0], "recorder: exit code 3 after 1.0 s");
 }
 
 TEST(Supervisor, EscalatesSigintToSigtermToSigkillOnTimeouts) {

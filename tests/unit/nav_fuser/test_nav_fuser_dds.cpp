@@ -62,8 +62,15 @@ TEST(NavFuserDds, RobotSimToNavFuserToOdomSubscriber) {
         tf_transforms += m.transforms().size();
       });
 
+  // The fuser gets the scenario's robot as a robot description, as sim.yaml gives it.
+  const std::string robot = ::testing::TempDir() + "/msl_nav_fuser_dds_robot.yaml";
+  const pid_t describe = spawn({bin + "/msl_scene_export", scenario, "--robot-description", robot});
+  ASSERT_GT(describe, 0);
+  int describe_status = 0;
+  ASSERT_EQ(::waitpid(describe, &describe_status, 0), describe);
+  ASSERT_TRUE(WIFEXITED(describe_status) && WEXITSTATUS(describe_status) == 0);
   const pid_t fuser = spawn({bin + "/msl_nav_fuser", "--config", src + "/config/nav_fuser.yaml", "--set",
-                             "scenario_path=" + scenario, "--set", domain});
+                             "robot=" + robot, "--set", domain});
   // A whole second: msl_params reads int64 through a double (exact only to 256 ns at today's epoch).
   const msl::TimeNs time_zero = (msl::runtime::Node::now() / 1'000'000'000 + 3) * 1'000'000'000;
   const pid_t sim = spawn({bin + "/msl_robot_sim", "--config", src + "/config/robot_sim.yaml", "--set",

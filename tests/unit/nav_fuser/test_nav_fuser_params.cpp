@@ -1,5 +1,5 @@
 // The shipped config/nav_fuser.yaml loads with the node's declarations and equals the in-code defaults; the
-// scenario adapter starts the fuser where the scene's robot starts.
+// scenario's robot description starts the fuser where the scene's robot starts.
 #include <gtest/gtest.h>
 
 #include "msl/geometry/pose.hpp"
@@ -8,7 +8,7 @@
 #include "msl/robot_sim/sensors.hpp"
 #include "msl/scene/scene.hpp"
 #include "nav_fuser_params.hpp"
-#include "scenario_params.hpp"
+#include "msl/scene/robot_of_scenario.hpp"
 
 namespace msl::nav_fuser {
 namespace {
@@ -44,8 +44,9 @@ TEST(NavFuserScene, TracksTheSharedScenario) {
   robot_sim::SensorParams sp = robot_sim::sensor_params_from(scene->scenario(), 4096);
   sp.gyro_bias_radps = Eigen::Vector3d(0, 0, 0.005);
   robot_sim::SensorSimulator sim(robot_sim::scene_truth(scene), sp);
-  NavFuserParams params;
-  apply_scenario(scene->scenario(), &params);
+  NavFuserNodeParams node_params;
+  apply_robot(scene::robot_description(scene->scenario()), &node_params);
+  const NavFuserParams params = node_params.core;
   NavFuser fuser(params);
   robot_sim::SensorBatch batch;
   sim.advance_to(from_seconds(scene->scenario().duration_s), &batch);

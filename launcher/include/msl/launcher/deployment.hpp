@@ -54,6 +54,7 @@ struct ProcessSpec {
   std::vector<std::string> args;
   std::string config;                                       ///< passed as `--config FILE`
   std::vector<std::pair<std::string, std::string>> params;  ///< passed as `--set key=value`
+  std::vector<int> param_lines;                             ///< line of each of params
   std::map<std::string, std::string> env;
   std::string working_dir;
   std::vector<Dependency> depends_on;

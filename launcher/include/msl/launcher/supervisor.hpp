@@ -30,6 +30,10 @@ const char* to_string(ProcessState state);
 bool is_terminal(ProcessState state);
 
 /// How a process ended (waitpid status, decoded).
+/// Exit code of an msl node whose configuration is wrong (msl::runtime::kConfigurationErrorExit): never
+/// respawned.
+inline constexpr int kConfigurationErrorExit = 2;
+
 struct ExitStatus {
   bool signaled = false;  ///< killed by a signal
   int code = 0;           ///< exit code, or the signal number when signaled

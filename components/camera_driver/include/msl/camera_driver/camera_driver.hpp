@@ -89,10 +89,5 @@ std::unique_ptr<FrameSource> make_video_source(const std::string& path, const st
 /// Frames are stamped now - exposure/2.
 std::unique_ptr<FrameSource> make_v4l2_source(const std::string& device, int width, int height, double fps,
                                               double exposure_s);
-/// Synthetic renderer on a scenario file: frame k is stamped time_zero + k / rate (scenario time zero). When
-/// all frames fit in prerender_max_bytes they are rendered here, at construction (the same images), so that
-/// streaming takes no renderer CPU, as a camera's own hardware; otherwise each read() renders its frame.
-std::unique_ptr<FrameSource> make_synthetic_source(const std::string& scenario_path, TimeNs time_zero_ns,
-                                                   std::size_t prerender_max_bytes = 0);
 
 }  // namespace msl::camera_driver

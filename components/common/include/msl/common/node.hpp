@@ -56,10 +56,17 @@ void apply_qos(const Qos& qos, eprosima::fastdds::dds::DataReaderQos* out);
 /// Declares the `node.*` parameters bound to `options` (defaults: the struct's, domain from ROS_DOMAIN_ID).
 void declare_node_options(params::ParameterSet& params, NodeOptions* options);
 
-/// Standard process start: parses `--config FILE`, repeated `--set key=value`, `--help`; loads the component
-/// parameters plus `node.*`. Returns an exit code when the process should stop now (help printed: 0; bad
-/// arguments or configuration: 2, with the reason on stderr), std::nullopt to go on.
-std::optional<int> load_parameters(int argc, char** argv, params::ParameterSet& params, NodeOptions* options);
+/// Exit code of a process whose configuration is wrong: the launcher does not respawn it.
+inline constexpr int kConfigurationErrorExit = 2;
+
+/// Standard process start: parses `--config FILE`, repeated `--set key=value`, `--help`, `--check-params`;
+/// loads the component parameters plus `node.*`, then runs `finish` (the component's own checks and derived
+/// values: files it needs, combinations of keys; it throws std::exception with the reason). Returns an exit
+/// code when the process should stop now (help printed or `--check-params` passed: 0; bad arguments or
+/// configuration: kConfigurationErrorExit, with the reason on stderr), std::nullopt to go on.
+/// `--check-params` never touches DDS or devices: msl-launch runs it for every process before it starts any.
+std::optional<int> load_parameters(int argc, char** argv, params::ParameterSet& params, NodeOptions* options,
+                                   const std::function<void()>& finish = {});
 
 /// diagnostic_msgs/DiagnosticStatus levels.
 enum class Level : std::uint8_t { kOk = 0, kWarn = 1, kError = 2, kStale = 3 };

@@ -29,9 +29,10 @@ class SignalWatcher {
     SignalWatcher* watcher_;
   };
 
-  /// Called (on the watcher thread) at the first SIGINT or SIGTERM; a second one ends the process at once.
+  /// Called (on the watcher thread) at the first SIGINT or SIGTERM; a second one ends the process at once. A
+  /// signal that came before the registration calls it at once, on the caller's thread.
   [[nodiscard]] Registration on_signal(std::function<void(int)> callback);
-  /// The signal received, or 0.
+  /// The signal received, or 0: long start-up work before a node exists polls it.
   int received() const { return received_.load(); }
 
  private:

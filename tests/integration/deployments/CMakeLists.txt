@@ -1,0 +1,11 @@
+# Every shipped deployment started for real (not only parsed): dataset.yaml on a foreign dataset, robot.yaml
+# with a video file for the camera and a CycloneDDS peer for the robot's joints and IMU, replay.yaml on a
+# recording of sim.yaml. Real time at 30 fps: optimised build (label realtime), one at a time.
+set(dep_here ${CMAKE_CURRENT_SOURCE_DIR})
+set(dep_bin $<TARGET_FILE_DIR:msl-launch>)
+set(foreign_dataset ${CMAKE_SOURCE_DIR}/../shared/datasets/keeper_lob_s101)
+if(TARGET msl-launch AND TARGET msl-eval AND TARGET msl-export)
+  add_test(NAME integration.deployment_dataset
+           COMMAND ${dep_here}/dataset.sh ${dep_bin} ${CMAKE_SOURCE_DIR} ${foreign_dataset} 92)
+  set_tests_properties(integration.deployment_dataset PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE LABELS realtime)
+endif()

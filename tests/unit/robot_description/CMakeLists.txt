@@ -1,0 +1,4 @@
+add_executable(test_robot_description test_robot_description.cpp)
+target_link_libraries(test_robot_description PRIVATE msl_robot_description msl_scene GTest::gtest_main)
+target_compile_definitions(test_robot_description PRIVATE MSL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(test_robot_description TEST_PREFIX robot_description.)

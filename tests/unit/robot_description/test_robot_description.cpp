@@ -1,0 +1,105 @@
+// The robot description: the shipped default robot, YAML round trip, errors with file:line, the DATASET.md
+// sensor files both ways (a foreign dataset's own robot), and a scenario's robot.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "msl/robot_description/robot_description.hpp"
+#include "msl/scene/robot_of_scenario.hpp"
+
+namespace rd = msl::robot_description;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string write(const std::string& name, const std::string& text) {
+  const fs::path p = fs::temp_directory_path() / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+std::string error_of(const std::string& path) {
+  try {
+    rd::load_robot_description(path);
+  } catch (const rd::DescriptionError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(RobotDescription, DefaultRobotIsTheSimulatorsDefaultScenarioRobot) {
+  const rd::RobotDescription shipped =
+      rd::load_robot_description(std::string(MSL_SOURCE_DIR) + "/config/robots/default.yaml");
+  const rd::RobotDescription sim = msl::scene::robot_description(
+      msl::scene::load_scenario(std::string(MSL_SOURCE_DIR) + "/config/scenarios/moving_lob.yaml"));
+  EXPECT_EQ(shipped.name, "default");
+  EXPECT_DOUBLE_EQ(shipped.wheels.radius_m, sim.wheels.radius_m);
+  EXPECT_EQ(shipped.wheels.encoder_ticks_per_rev, sim.wheels.encoder_ticks_per_rev);
+  EXPECT_DOUBLE_EQ(shipped.imu.gyroscope_noise_density, sim.imu.gyroscope_noise_density);
+  for (int i = 0; i < 16; ++i) EXPECT_NEAR(shipped.camera.T_kicker_camera[i], sim.camera.T_kicker_camera[i], 1e-9);
+  for (int i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(shipped.camera.intrinsics[i], sim.camera.intrinsics[i]);
+  EXPECT_FALSE(shipped.start);  // a robot, not a placement
+  // ... and the in-code defaults are that robot too.
+  const rd::RobotDescription code;
+  for (int i = 0; i < 16; ++i) EXPECT_NEAR(code.camera.T_kicker_camera[i], sim.camera.T_kicker_camera[i], 1e-9);
+}
+
+TEST(RobotDescription, YamlRoundTripKeepsEveryValue) {
+  rd::RobotDescription r = msl::scene::robot_description(
+      msl::scene::load_scenario(std::string(MSL_SOURCE_DIR) + "/config/scenarios/turning_keeper.yaml"));
+  r.joints.kicker = "upper_body";
+  const rd::RobotDescription back =
+      rd::load_robot_description(write("msl_robot_roundtrip.yaml", rd::to_yaml(r)));
+  EXPECT_EQ(back.name, "turning_keeper");
+  EXPECT_EQ(back.joints.kicker, "upper_body");
+  ASSERT_TRUE(back.start);
+  EXPECT_NEAR(back.start->theta_rad, r.start->theta_rad, 1e-12);
+  for (int i = 0; i < 16; ++i) EXPECT_NEAR(back.camera.T_kicker_camera[i], r.camera.T_kicker_camera[i], 1e-11);
+  for (int i = 0; i < 5; ++i) EXPECT_DOUBLE_EQ(back.camera.distortion[i], r.camera.distortion[i]);
+}
+
+TEST(RobotDescription, BadFilesNameFileLineAndKey) {
+  const std::string typo = write("msl_robot_typo.yaml", "name: r\nwheels:\n  radius: 0.05\n");
+  EXPECT_NE(error_of(typo).find(typo + ":3: robot: key 'wheels.radius': unknown key"), std::string::npos)
+      << error_of(typo);
+  const std::string skew = write("msl_robot_skew.yaml",
+                                 "camera: {T_kicker_camera: [1, 1, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}\n");
+  EXPECT_NE(error_of(skew).find("key 'camera.T_kicker_camera': the 3x3 part is not a rotation"), std::string::npos);
+  const std::string half = write("msl_robot_half_start.yaml", "start: {x_m: 1}\n");
+  EXPECT_NE(error_of(half).find("key 'start'"), std::string::npos);
+  EXPECT_NE(error_of("/nonexistent/robot.yaml").find("no such robot description"), std::string::npos);
+}
+
+TEST(RobotDescription, ForeignDatasetSensorFiles) {
+  const std::string root = std::string(MSL_SOURCE_DIR) + "/../shared/datasets/keeper_lob_s101";
+  if (!fs::exists(root + "/cam0/sensor.yaml")) GTEST_SKIP() << "no " << root;
+  const rd::RobotDescription r = rd::load_robot_description(root);
+  EXPECT_DOUBLE_EQ(r.wheels.radius_m, 0.0625);  // not our simulator's 0.05
+  EXPECT_DOUBLE_EQ(r.camera.intrinsics[0], 560.0);
+  EXPECT_DOUBLE_EQ(r.camera.distortion[0], -0.12);
+  EXPECT_DOUBLE_EQ(r.camera.T_kicker_camera[11], 0.45);
+  EXPECT_DOUBLE_EQ(r.imu.gyroscope_noise_density, 0.005);
+  ASSERT_TRUE(r.start);
+  EXPECT_DOUBLE_EQ(r.start->x_m, -10.3);
+}
+
+TEST(RobotDescription, DatasetWriteThenReadIsTheSameRobot) {
+  rd::RobotDescription r;
+  r.wheels.radius_m = 0.07;
+  r.imu.gyroscope_noise_density = 3e-4;
+  r.camera.intrinsics = {600, 601, 330, 250};
+  r.start = rd::StartPose{-9.0, 1.0, 0.5};
+  const fs::path dir = fs::temp_directory_path() / "msl_robot_dataset";
+  fs::remove_all(dir);
+  rd::write_dataset_description(r, dir.string(), "test");
+  const rd::RobotDescription back = rd::read_dataset_description(dir.string());
+  EXPECT_DOUBLE_EQ(back.wheels.radius_m, 0.07);
+  EXPECT_DOUBLE_EQ(back.imu.gyroscope_noise_density, 3e-4);
+  EXPECT_DOUBLE_EQ(back.camera.intrinsics[1], 601);
+  ASSERT_TRUE(back.start);
+  EXPECT_DOUBLE_EQ(back.start->theta_rad, 0.5);
+  for (int i = 0; i < 16; ++i) EXPECT_NEAR(back.camera.T_kicker_camera[i], r.camera.T_kicker_camera[i], 1e-11);
+}
