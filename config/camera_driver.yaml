@@ -10,6 +10,7 @@ synthetic:                   # frames go out at stamp + delivery_delay_s (a came
   delivery_delay_s: 0.005
 time_zero_ns: 0              # launcher passes one value to camera_driver and robot_sim; 0 = now at start
 calibration_file: ""         # OpenCV calibration YAML; empty = the source's own
+robot: ""                    # robot description or dataset folder: its camera when there is no other calibration
 frame_id: camera               # image and camera_info frame: the optical frame `camera` of /tf
 retry: {initial_s: 0.5, max_s: 8.0}
 exit_at_end: true            # stop when a finite source ends (exit 0) or fails: truncated/corrupt file (exit 1)

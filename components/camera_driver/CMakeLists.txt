@@ -11,5 +11,6 @@ target_link_libraries(msl_camera_synthetic PUBLIC msl_camera_driver_core PRIVATE
 
 if(MSL_WITH_DDS)
   add_executable(msl_camera_driver node/main.cpp)
-  target_link_libraries(msl_camera_driver PRIVATE msl_camera_driver_core msl_camera_synthetic msl_runtime)
+  target_link_libraries(msl_camera_driver PRIVATE msl_camera_driver_core msl_camera_synthetic msl_robot_description
+                                                  msl_runtime)
 endif()

@@ -29,12 +29,20 @@ std::string base_name(const std::string& path) {
 
 bool takes_check_params(const ProcessSpec& process) { return process.node_options; }
 
+bool checked_after_setup(const ProcessSpec& process) {
+  return takes_check_params(process) &&
+         std::any_of(process.depends_on.begin(), process.depends_on.end(),
+                     [](const Dependency& d) { return d.condition == Condition::kCompleted; });
+}
+
 std::vector<Diagnostic> diagnose_check(const Deployment& d, const ProcessSpec& p, const CheckRun& run) {
   std::vector<Diagnostic> out;
   if (run.exit_code == 0) return out;
   const std::string prefix = "processes." + p.name;
   const std::string tool = base_name(p.resolved_executable.empty() ? p.executable : p.resolved_executable);
-  const auto line_of = [&p](const char* key) { return p.key_lines.count(key) ? p.key_lines.at(key) : p.line; };
+  const auto line_of = [&p](const char* key) {
+    return p.key_lines.count(key) ? p.key_lines.at(key) : p.line;
+  };
   std::istringstream lines(run.output);
   std::string line;
   const std::string marker = "configuration error: ";
@@ -52,8 +60,8 @@ std::vector<Diagnostic> diagnose_check(const Deployment& d, const ProcessSpec& p
       continue;
     }
     if (has_key) {
-      const auto given = std::find_if(p.params.begin(), p.params.end(),
-                                      [&key](const auto& kv) { return kv.first == key; });
+      const auto given =
+          std::find_if(p.params.begin(), p.params.end(), [&key](const auto& kv) { return kv.first == key; });
       if (given != p.params.end()) {
         const std::size_t i = static_cast<std::size_t>(given - p.params.begin());
         const int l = i < p.param_lines.size() ? p.param_lines[i] : line_of("params");
@@ -81,7 +89,7 @@ std::vector<Diagnostic> check_parameters(
   std::vector<Command> commands;
   std::vector<const ProcessSpec*> checked;
   for (const auto& p : d.processes) {
-    if (!takes_check_params(p)) continue;
+    if (!takes_check_params(p) || checked_after_setup(p)) continue;
     Command c = build_command(d, p);
     c.argv.push_back("--check-params");
     commands.push_back(std::move(c));
@@ -93,8 +101,18 @@ std::vector<Diagnostic> check_parameters(
     auto e = diagnose_check(d, *checked[i], runs[i]);
     out.insert(out.end(), e.begin(), e.end());
   }
-  std::stable_sort(out.begin(), out.end(), [](const Diagnostic& a, const Diagnostic& b) { return a.line < b.line; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Diagnostic& a, const Diagnostic& b) { return a.line < b.line; });
   return out;
+}
+
+std::vector<Diagnostic> check_process(
+    const Deployment& d, const ProcessSpec& p,
+    const std::function<std::vector<CheckRun>(const std::vector<Command>&)>& run) {
+  Command c = build_command(d, p);
+  c.argv.push_back("--check-params");
+  const std::vector<CheckRun> runs = run({c});
+  return runs.empty() ? std::vector<Diagnostic>{} : diagnose_check(d, p, runs[0]);
 }
 
 }  // namespace msl::launcher

@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "msl/launcher/command.hpp"
+#include "msl/launcher/param_check.hpp"
 #include "msl/launcher/spawn.hpp"
 #include "msl/launcher/status_table.hpp"
 
@@ -170,6 +171,20 @@ void Runner::execute(const std::vector<Action>& actions, TimePoint now) {
     print_events();  // what led to this action comes before it
     const ProcessSpec& spec = d.processes[a.process];
     if (a.kind == Action::Kind::kStart) {
+      if (checked_after_setup(spec) && supervisor_.status()[a.process].starts == 0) {
+        const auto errors =
+            check_process(d, spec, [](const std::vector<Command>& c) { return run_commands(c, 20.0); });
+        if (!errors.empty()) {
+          std::string text;
+          for (const auto& e : errors) {
+            launcher_message(e.text(), true);
+            text += (text.empty() ? "" : "; ") + e.text();
+          }
+          *logs_[a.process] << "----- msl-launch: configuration error: " << text << "\n" << std::flush;
+          supervisor_.on_start_failed(a.process, "configuration error: " + text, now);
+          continue;
+        }
+      }
       const Command command = build_command(d, spec);
       *logs_[a.process] << "----- " << wall_time() << " msl-launch: starting " << shell_quote(command.argv)
                         << "\n";

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "msl/launcher/command.hpp"
+#include "msl/launcher/param_check.hpp"
 
 namespace msl::launcher {
 namespace {
@@ -88,6 +89,11 @@ std::string format_plan(const Deployment& d) {
     if (p.health.enabled)
       os << "     health: /diagnostics status of node '" << p.health.node << "' OK within "
          << fixed(p.health.timeout_s) << " s\n";
+    if (takes_check_params(p))
+      os << "     parameters: checked with --check-params "
+         << (checked_after_setup(p) ? "right before it starts (after its setup step)"
+                                    : "before anything starts")
+         << "\n";
     os << "     respawn: " << respawn_text(p.respawn) << "\n";
     os << "     stop: SIGINT, SIGTERM after " << fixed(p.stop_timeout_s) << " s, SIGKILL after a further "
        << fixed(p.kill_timeout_s) << " s\n";

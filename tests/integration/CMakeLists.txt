@@ -37,8 +37,8 @@ add_subdirectory(eval)
 # End to end per shipped scenario: live thresholds and live vs offline.
 add_subdirectory(e2e)
 
-# Every file in config/deployments started by a test.
-add_subdirectory(deployments)
-
 # camera_driver's video source as a real process (domain 80), ball_detector alongside with camera_info.
 add_subdirectory(camera)
+
+# Every file in config/deployments started by a test (after camera/: it uses its video writer).
+add_subdirectory(deployments)

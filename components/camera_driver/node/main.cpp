@@ -18,6 +18,7 @@
 #include "msl/common/node.hpp"
 #include "msl/common/ros_time.hpp"
 #include "msl/common/signals.hpp"
+#include "msl/robot_description/robot_description.hpp"
 
 namespace cd = msl::camera_driver;
 
@@ -42,6 +43,7 @@ struct DriverParams {
   int synthetic_render_threads = 2;
   double synthetic_prerender_max_mb = 512.0;
   std::string calibration_file;
+  std::string robot;
   std::string frame_id = "camera";  // the optical frame in /tf (ARCHITECTURE.md), so rviz can place the image
   double retry_initial_s = 0.5;
   double retry_max_s = 8.0;
@@ -124,6 +126,10 @@ int main(int argc, char** argv) {
       .range(0, 9.2e18);
   params.declare("calibration_file", &p.calibration_file,
                  "OpenCV calibration YAML; empty = the source's own (dataset sensor.yaml, scenario)");
+  params.declare(
+      "robot", &p.robot,
+      "robot description (config/robots/*.yaml) or dataset folder: its camera is the calibration when "
+      "calibration_file is empty and the source has none (V4L2, video)");
   params.declare("frame_id", &p.frame_id, "header.frame_id of images and camera_info");
   params.declare("retry.initial_s", &p.retry_initial_s, "first reconnect delay for devices [s]")
       .range(0.01, 60);
@@ -137,8 +143,9 @@ int main(int argc, char** argv) {
   params.declare("wait_timeout_s", &p.wait_timeout_s, "give up waiting for subscribers after [s] (exit 1)")
       .range(0.1, 3600);
   msl::runtime::NodeOptions options;
+  std::optional<msl::robot_description::Camera> robot_camera;
   // What each source needs, checked before anything is opened (also by `--check-params`).
-  const auto check = [&p] {
+  const auto check = [&p, &robot_camera] {
     auto need_file = [](const std::string& key, const std::string& path) {
       if (path.empty()) throw std::invalid_argument("key '" + key + "': required by this source");
       std::error_code ec;
@@ -150,6 +157,7 @@ int main(int argc, char** argv) {
     if (p.source == "dataset") need_file("dataset.path", p.dataset_path);
     if (p.source == "synthetic") need_file("synthetic.scenario", p.scenario);
     if (!p.calibration_file.empty()) need_file("calibration_file", p.calibration_file);
+    if (!p.robot.empty()) robot_camera = msl::robot_description::load_robot_description(p.robot).camera;
   };
   if (auto code = msl::runtime::load_parameters(argc, argv, params, &options, check)) return *code;
 
@@ -170,6 +178,17 @@ int main(int argc, char** argv) {
     }
     calibration =
         p.calibration_file.empty() ? source->calibration() : cd::load_opencv_calibration(p.calibration_file);
+    if (!calibration && robot_camera) {
+      cd::CameraCalibration c;
+      c.width = robot_camera->width_px;
+      c.height = robot_camera->height_px;
+      c.fx = robot_camera->intrinsics[0];
+      c.fy = robot_camera->intrinsics[1];
+      c.cx = robot_camera->intrinsics[2];
+      c.cy = robot_camera->intrinsics[3];
+      c.distortion.assign(robot_camera->distortion.begin(), robot_camera->distortion.end());
+      calibration = c;
+    }
   } catch (const cd::Cancelled&) {
     return 0;  // SIGINT while rendering the scenario
   } catch (const std::exception& e) {
@@ -187,7 +206,7 @@ int main(int argc, char** argv) {
     info = camera_info(*calibration, p.frame_id);
     info_pub->publish(info);
   } else {
-    node.log().warn("no calibration: /camera/camera_info not published (set calibration_file)");
+    node.log().warn("no calibration: /camera/camera_info not published (set calibration_file or robot)");
   }
   auto& diag = node.diagnostics();
   for (const char* k : {"frames_published", "frames_dropped", "read_errors", "reconnects"})

@@ -237,7 +237,8 @@ void ParameterSet::apply_override(const std::string& assignment) {
   if (!p) throw ParameterError(source + ": " + component_ + ": key '" + key + "': unknown key");
   YAML::Node value;
   try {
-    value = YAML::Load(assignment.substr(eq + 1));
+    // `key=` is the empty string (a launcher variable left empty), not YAML's null.
+    value = eq + 1 == assignment.size() ? YAML::Node(std::string()) : YAML::Load(assignment.substr(eq + 1));
   } catch (const YAML::ParserException& e) {
     throw ParameterError(source + ": " + component_ + ": key '" + key + "': malformed value: " + e.msg);
   }

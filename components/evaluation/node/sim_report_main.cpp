@@ -61,7 +61,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<msl::scene::SceneSimulator> scene;
   const auto finish = [&] {
     if (scenario_path.empty()) return;
-    if (time_zero_ns <= 0) throw std::invalid_argument("key 'time_zero_ns': required (> 0) with scenario_path");
+    if (time_zero_ns <= 0)
+      throw std::invalid_argument("key 'time_zero_ns': required (> 0) with scenario_path");
     scene = std::make_unique<msl::scene::SceneSimulator>(msl::scene::load_scenario(scenario_path));
   };
   if (auto code = msl::runtime::load_parameters(argc, argv, params, &options, finish)) return *code;

@@ -114,7 +114,8 @@ NavFuserNode::NavFuserNode(runtime::Node& node, const NavFuserNodeParams& params
   node_.create_timer(1.0, [this] { update_diagnostics(); });
   // Healthy = ready to work (configured and subscribed): a source that starts after its consumers (a player
   // waiting for the pipeline) would otherwise deadlock with them.
-  node_.diagnostics().set_status(runtime::Level::kOk, "ready, waiting for /robot/joint_states and /robot/imu");
+  node_.diagnostics().set_status(runtime::Level::kOk,
+                                 "ready, waiting for /robot/joint_states and /robot/imu");
 }
 
 void NavFuserNode::publish(const std::vector<NavOutput>& outputs) {

@@ -77,9 +77,10 @@ void declare_parameters(params::ParameterSet& s, NavFuserNodeParams* p) {
   s.declare("joints.left_wheel", &p->joints.left_wheel, "JointState name of the left wheel");
   s.declare("joints.right_wheel", &p->joints.right_wheel, "JointState name of the right wheel");
   s.declare("joints.kicker", &p->joints.kicker, "JointState name of the upper-body joint");
-  s.declare("robot", &p->robot,
-            "robot description (config/robots/*.yaml) or dataset folder: wheels, gyro noise, joint names, camera "
-            "mount and start pose from it ('' = the keys of this file)");
+  s.declare(
+      "robot", &p->robot,
+      "robot description (config/robots/*.yaml) or dataset folder: wheels, gyro noise, joint names, camera "
+      "mount and start pose from it ('' = the keys of this file)");
   s.declare("publish_tf", &p->publish_tf, "publish /tf");
   s.declare("publish_odom", &p->publish_odom, "publish /odom");
 }

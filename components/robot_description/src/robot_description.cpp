@@ -32,10 +32,12 @@ struct Form {
     mount.assign(r.camera.T_kicker_camera.begin(), r.camera.T_kicker_camera.end());
     set.declare("name", &r.name, "robot name");
     set.declare("wheels.radius_m", &r.wheels.radius_m, "wheel radius [m]").range(0.005, 1.0);
-    set.declare("wheels.separation_m", &r.wheels.separation_m, "distance between the wheels [m]").range(0.05, 3.0);
+    set.declare("wheels.separation_m", &r.wheels.separation_m, "distance between the wheels [m]")
+        .range(0.05, 3.0);
     set.declare("wheels.encoder_ticks_per_rev", &ticks, "encoder resolution; 0 = continuous").range(0, 1e7);
     set.declare("imu.rate_hz", &r.imu.rate_hz, "IMU rate [Hz]").range(1, 10000);
-    set.declare("imu.gyroscope_noise_density", &r.imu.gyroscope_noise_density, "[rad/s/sqrt(Hz)]").range(0, 1);
+    set.declare("imu.gyroscope_noise_density", &r.imu.gyroscope_noise_density, "[rad/s/sqrt(Hz)]")
+        .range(0, 1);
     set.declare("imu.gyroscope_random_walk", &r.imu.gyroscope_random_walk, "[rad/s^2/sqrt(Hz)]").range(0, 1);
     set.declare("imu.accelerometer_noise_density", &r.imu.accelerometer_noise_density, "[m/s^2/sqrt(Hz)]")
         .range(0, 10);
@@ -43,16 +45,19 @@ struct Form {
         .range(0, 10);
     set.declare("joints.left_wheel", &r.joints.left_wheel, "JointState name of the left wheel");
     set.declare("joints.right_wheel", &r.joints.right_wheel, "JointState name of the right wheel");
-    set.declare("joints.kicker", &r.joints.kicker, "JointState name of the kicker (camera carrier) yaw joint");
+    set.declare("joints.kicker", &r.joints.kicker,
+                "JointState name of the kicker (camera carrier) yaw joint");
     set.declare("camera.width_px", &r.camera.width_px, "image width [px]").range(16, 8192);
     set.declare("camera.height_px", &r.camera.height_px, "image height [px]").range(16, 8192);
     set.declare("camera.rate_hz", &r.camera.rate_hz, "frame rate [Hz]").range(1, 1000);
     set.declare("camera.intrinsics", &intrinsics, "fx fy cx cy [px]").size(4);
     set.declare("camera.distortion", &distortion, "k1 k2 p1 p2 k3 (plumb_bob)").size(5);
-    set.declare("camera.T_kicker_camera", &mount, "optical frame -> kicker, row-major 4x4 (EuRoC T_BS)").size(16);
+    set.declare("camera.T_kicker_camera", &mount, "optical frame -> kicker, row-major 4x4 (EuRoC T_BS)")
+        .size(16);
     set.declare("ball.radius_m", &r.ball.radius_m, "ball radius [m]").range(0.05, 0.2);
     set.declare("ball.mass_kg", &r.ball.mass_kg, "ball mass [kg]").range(0.1, 1.0);
-    set.declare("start.x_m", &start_x, "where it starts in the world (a scenario or dataset) [m]").range(-100, 100);
+    set.declare("start.x_m", &start_x, "where it starts in the world (a scenario or dataset) [m]")
+        .range(-100, 100);
     set.declare("start.y_m", &start_y, "[m]").range(-100, 100);
     set.declare("start.theta_rad", &start_theta, "[rad]").range(-10, 10);
   }
@@ -119,7 +124,8 @@ void get_array(const YAML::Node& y, const char* key, const fs::path& file, std::
   if (!v) return;
   if (v->size() < min_size || v->size() > N)
     throw DescriptionError(file.string() + ":" + std::to_string(y[key].Mark().line + 1) + ": key '" + key +
-                           "': expected " + std::to_string(min_size) + " to " + std::to_string(N) + " numbers");
+                           "': expected " + std::to_string(min_size) + " to " + std::to_string(N) +
+                           " numbers");
   out->fill(0.0);
   std::copy(v->begin(), v->end(), out->begin());
 }
@@ -145,7 +151,8 @@ std::string list(const C& values) {
 RobotDescription load_robot_description(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) return read_dataset_description(path);
-  if (!fs::is_regular_file(path, ec)) throw DescriptionError(path + ": no such robot description file or dataset folder");
+  if (!fs::is_regular_file(path, ec))
+    throw DescriptionError(path + ": no such robot description file or dataset folder");
   Form form;
   try {
     form.set.load_file(path);
@@ -168,8 +175,9 @@ std::string to_yaml(const RobotDescription& r) {
     << ", kicker: " << r.joints.kicker << "}\n"
     << "camera:\n  width_px: " << r.camera.width_px << "\n  height_px: " << r.camera.height_px
     << "\n  rate_hz: " << r.camera.rate_hz << "\n  intrinsics: " << list(r.camera.intrinsics)
-    << "\n  distortion: " << list(r.camera.distortion) << "\n  T_kicker_camera: " << list(r.camera.T_kicker_camera)
-    << "\nball: {radius_m: " << r.ball.radius_m << ", mass_kg: " << r.ball.mass_kg << "}\n";
+    << "\n  distortion: " << list(r.camera.distortion)
+    << "\n  T_kicker_camera: " << list(r.camera.T_kicker_camera) << "\nball: {radius_m: " << r.ball.radius_m
+    << ", mass_kg: " << r.ball.mass_kg << "}\n";
   if (r.start)
     s << "start: {x_m: " << r.start->x_m << ", y_m: " << r.start->y_m << ", theta_rad: " << r.start->theta_rad
       << "}\n";
@@ -184,30 +192,37 @@ RobotDescription read_dataset_description(const std::string& root) {
   const fs::path cam_yaml = dir / "cam0/sensor.yaml";
   const YAML::Node cam = *load_sensor_yaml(cam_yaml, true);
   if (auto v = get<double>(cam, "rate_hz", cam_yaml)) r.camera.rate_hz = *v;
-  std::array<double, 2> resolution{static_cast<double>(r.camera.width_px), static_cast<double>(r.camera.height_px)};
+  std::array<double, 2> resolution{static_cast<double>(r.camera.width_px),
+                                   static_cast<double>(r.camera.height_px)};
   get_array(cam, "resolution", cam_yaml, &resolution, 2);
   r.camera.width_px = static_cast<int>(resolution[0]);
   r.camera.height_px = static_cast<int>(resolution[1]);
-  if (!cam["intrinsics"]) throw DescriptionError(cam_yaml.string() + ": key 'intrinsics': required (fx fy cx cy)");
+  if (!cam["intrinsics"])
+    throw DescriptionError(cam_yaml.string() + ": key 'intrinsics': required (fx fy cx cy)");
   get_array(cam, "intrinsics", cam_yaml, &r.camera.intrinsics, 4);
-  if (cam["distortion_coefficients"]) get_array(cam, "distortion_coefficients", cam_yaml, &r.camera.distortion, 4);
+  if (cam["distortion_coefficients"])
+    get_array(cam, "distortion_coefficients", cam_yaml, &r.camera.distortion, 4);
   if (cam["T_BS"]) {
     const auto data = get<std::vector<double>>(cam["T_BS"], "data", cam_yaml);
-    if (!data || data->size() != 16) throw DescriptionError(cam_yaml.string() + ": key 'T_BS.data': needs 16 numbers");
+    if (!data || data->size() != 16)
+      throw DescriptionError(cam_yaml.string() + ": key 'T_BS.data': needs 16 numbers");
     std::copy(data->begin(), data->end(), r.camera.T_kicker_camera.begin());
   }
   const fs::path joints_yaml = dir / "joints0/sensor.yaml";
   if (auto j = load_sensor_yaml(joints_yaml, false)) {
     if (auto v = get<double>(*j, "wheel_radius", joints_yaml)) r.wheels.radius_m = *v;
     if (auto v = get<double>(*j, "wheel_separation", joints_yaml)) r.wheels.separation_m = *v;
-    if (auto v = get<std::uint32_t>(*j, "encoder_ticks_per_rev", joints_yaml)) r.wheels.encoder_ticks_per_rev = *v;
+    if (auto v = get<std::uint32_t>(*j, "encoder_ticks_per_rev", joints_yaml))
+      r.wheels.encoder_ticks_per_rev = *v;
   }
   const fs::path imu_yaml = dir / "imu0/sensor.yaml";
   if (auto i = load_sensor_yaml(imu_yaml, false)) {
     if (auto v = get<double>(*i, "rate_hz", imu_yaml)) r.imu.rate_hz = *v;
-    if (auto v = get<double>(*i, "gyroscope_noise_density", imu_yaml); v && *v > 0) r.imu.gyroscope_noise_density = *v;
+    if (auto v = get<double>(*i, "gyroscope_noise_density", imu_yaml); v && *v > 0)
+      r.imu.gyroscope_noise_density = *v;
     if (auto v = get<double>(*i, "gyroscope_random_walk", imu_yaml)) r.imu.gyroscope_random_walk = *v;
-    if (auto v = get<double>(*i, "accelerometer_noise_density", imu_yaml)) r.imu.accelerometer_noise_density = *v;
+    if (auto v = get<double>(*i, "accelerometer_noise_density", imu_yaml))
+      r.imu.accelerometer_noise_density = *v;
     if (auto v = get<double>(*i, "accelerometer_random_walk", imu_yaml)) r.imu.accelerometer_random_walk = *v;
   }
   const fs::path robot_yaml = dir / "robot.yaml";
@@ -219,7 +234,8 @@ RobotDescription read_dataset_description(const std::string& root) {
   return r;
 }
 
-void write_dataset_description(const RobotDescription& r, const std::string& root, const std::string& comment) {
+void write_dataset_description(const RobotDescription& r, const std::string& root,
+                               const std::string& comment) {
   const fs::path dir(root);
   std::error_code ec;
   for (const char* sub : {"cam0", "joints0", "imu0"}) fs::create_directories(dir / sub, ec);
@@ -227,20 +243,22 @@ void write_dataset_description(const RobotDescription& r, const std::string& roo
   {
     auto y = open_out(dir / "cam0/sensor.yaml");
     const auto& c = r.camera;
-    y << "%YAML:1.0\nsensor_type: camera\n" << header << "rate_hz: " << c.rate_hz << "\nresolution: ["
-      << c.width_px << ", " << c.height_px << "]\ncamera_model: pinhole\nintrinsics: " << list(c.intrinsics)
+    y << "%YAML:1.0\nsensor_type: camera\n"
+      << header << "rate_hz: " << c.rate_hz << "\nresolution: [" << c.width_px << ", " << c.height_px
+      << "]\ncamera_model: pinhole\nintrinsics: " << list(c.intrinsics)
       << "\ndistortion_model: radial-tangential\ndistortion_coefficients: " << list(c.distortion)
       << "\nT_BS:\n  cols: 4\n  rows: 4\n  data: " << list(c.T_kicker_camera) << "\n";
   }
   {
     auto y = open_out(dir / "joints0/sensor.yaml");
-    y << "%YAML:1.0\nsensor_type: joints\n" << header << "wheel_radius: " << r.wheels.radius_m
-      << "\nwheel_separation: " << r.wheels.separation_m
+    y << "%YAML:1.0\nsensor_type: joints\n"
+      << header << "wheel_radius: " << r.wheels.radius_m << "\nwheel_separation: " << r.wheels.separation_m
       << "\nencoder_ticks_per_rev: " << r.wheels.encoder_ticks_per_rev << "\n";
   }
   {
     auto y = open_out(dir / "imu0/sensor.yaml");
-    y << "%YAML:1.0\nsensor_type: imu\n" << header << "rate_hz: " << r.imu.rate_hz
+    y << "%YAML:1.0\nsensor_type: imu\n"
+      << header << "rate_hz: " << r.imu.rate_hz
       << "\ngyroscope_noise_density: " << r.imu.gyroscope_noise_density
       << "\ngyroscope_random_walk: " << r.imu.gyroscope_random_walk
       << "\naccelerometer_noise_density: " << r.imu.accelerometer_noise_density
@@ -249,7 +267,8 @@ void write_dataset_description(const RobotDescription& r, const std::string& roo
   }
   if (r.start) {
     auto y = open_out(dir / "robot.yaml");
-    y << "%YAML:1.0\nx: " << r.start->x_m << "\ny: " << r.start->y_m << "\ntheta: " << r.start->theta_rad << "\n";
+    y << "%YAML:1.0\nx: " << r.start->x_m << "\ny: " << r.start->y_m << "\ntheta: " << r.start->theta_rad
+      << "\n";
   }
 }
 

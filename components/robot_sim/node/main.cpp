@@ -89,7 +89,8 @@ int main(int argc, char** argv) {
       scene = std::make_shared<const msl::scene::SceneSimulator>(msl::scene::load_scenario(p.scenario_path));
       sp = msl::robot_sim::sensor_params_from(scene->scenario(), p.encoder_ticks_per_rev);
     } else if (p.source == "dataset") {
-      if (p.dataset_path.empty()) throw std::runtime_error("key 'dataset_path': required for source = dataset");
+      if (p.dataset_path.empty())
+        throw std::runtime_error("key 'dataset_path': required for source = dataset");
       dataset = msl::robot_sim::load_robot_dataset(p.dataset_path);
     }
   };

@@ -2,7 +2,8 @@
 
 namespace msl::scene {
 
-robot_description::RobotDescription robot_description(const Scenario& s, std::uint32_t encoder_ticks_per_rev) {
+robot_description::RobotDescription robot_description(const Scenario& s,
+                                                      std::uint32_t encoder_ticks_per_rev) {
   robot_description::RobotDescription r;
   r.name = s.name;
   r.wheels.radius_m = s.robot.wheel_radius_m;

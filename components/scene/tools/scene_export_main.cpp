@@ -25,9 +25,9 @@ int main(int argc, char** argv) {
       return 2;
     }
     try {
-      const std::string yaml = "# robot of scenario " + std::string(argv[1]) + " (msl_scene_export)\n" +
-                               msl::robot_description::to_yaml(
-                                   msl::scene::robot_description(msl::scene::load_scenario(argv[1])));
+      const std::string yaml =
+          "# robot of scenario " + std::string(argv[1]) + " (msl_scene_export)\n" +
+          msl::robot_description::to_yaml(msl::scene::robot_description(msl::scene::load_scenario(argv[1])));
       std::ofstream out(argv[3]);
       if (!(out << yaml)) throw std::runtime_error(std::string("cannot write ") + argv[3]);
     } catch (const std::exception& e) {

@@ -2,6 +2,8 @@
 // built-in MJPEG encoder, no external codec), a timestamps file, the scenario camera as an OpenCV calibration
 // YAML and the expected frames (stamp, FNV-1a of the decoded bytes, as OpenCV decodes the file back). usage:
 // msl_test_video_writer SCENARIO.yaml OUT_DIR FRAMES
+// msl_test_video_writer --from-dataset DATASET OUT.avi: cam0's images as an MJPG video at cam0's rate (a
+// camera recording standing in for a live camera, robot.yaml's test)
 #include <algorithm>
 #include <cinttypes>
 #include <cstdio>
@@ -10,6 +12,7 @@
 #include <vector>
 
 #include <opencv2/core/persistence.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "msl/scene/renderer.hpp"
@@ -25,7 +28,46 @@ std::uint64_t fnv1a(const cv::Mat& m) {
 }
 }  // namespace
 
+namespace {
+int video_from_dataset(const std::string& root, const std::string& out) {
+  std::ifstream csv(root + "/cam0/data.csv");
+  std::vector<std::string> names;
+  std::vector<long long> stamps;
+  for (std::string line; std::getline(csv, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto comma = line.find(',');
+    stamps.push_back(std::stoll(line.substr(0, comma)));
+    std::string name = line.substr(comma + 1);
+    while (!name.empty() && (name.back() == '\r' || name.back() == ' ')) name.pop_back();
+    names.push_back(name);
+  }
+  if (names.size() < 2) {
+    std::fprintf(stderr, "video_writer: no images in %s/cam0/data.csv\n", root.c_str());
+    return 1;
+  }
+  const double rate =
+      1e9 * static_cast<double>(names.size() - 1) / static_cast<double>(stamps.back() - stamps[0]);
+  cv::VideoWriter w;
+  for (const auto& name : names) {
+    const cv::Mat img = cv::imread(root + "/cam0/data/" + name, cv::IMREAD_COLOR);
+    if (img.empty()) {
+      std::fprintf(stderr, "video_writer: cannot read %s\n", name.c_str());
+      return 1;
+    }
+    if (!w.isOpened() &&
+        !w.open(out, cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), rate, img.size())) {
+      std::fprintf(stderr, "video_writer: cannot open an MJPG writer for %s\n", out.c_str());
+      return 1;
+    }
+    w.write(img);
+  }
+  std::printf("video_writer: %zu frames at %.3f Hz -> %s\n", names.size(), rate, out.c_str());
+  return 0;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (argc == 4 && std::string(argv[1]) == "--from-dataset") return video_from_dataset(argv[2], argv[3]);
   if (argc != 4) {
     std::fprintf(stderr, "usage: %s SCENARIO.yaml OUT_DIR FRAMES\n", argv[0]);
     return 2;

@@ -3,26 +3,32 @@
 # the frame of the first track message and, at every frame both have, the predicted impact point of the
 # track that lived longest. Live stamps are the dataset's plus OFFSET_NS (the deployment's time base).
 # usage: compare_tracks.sh EVAL_TRACKS_CSV LIVE_TRACKS_CSV OFFSET_NS CAM0_DATA_CSV LABEL [MAX_FRAMES] [MAX_M]
-# exit 0 within max_frames (default 2) and max_m (default 0.05) everywhere; 1 otherwise (reasons on stderr).
+#        [MIN_MEASUREMENTS]
+# exit 0 within max_frames (default 2) and max_m (default 0.05) at every common frame whose msl-eval track has
+# at least MIN_MEASUREMENTS (default 0: all); 1 otherwise (reasons on stderr).
 set -euo pipefail
-eval_csv=$1 live_csv=$2 offset=$3 cam=$4 label=$5 max_frames=${6:-2} max_m=${7:-0.05}
-# Integer stamps above 2^53: awk's doubles would round them, so stamps stay strings and offsets are applied
-# with bash's 64-bit arithmetic.
-shifted=$(mktemp)
-trap 'rm -f "$shifted"' EXIT
-while IFS=, read -r stamp rest; do
-  [[ "$stamp" == \#* ]] && continue
-  echo "$((stamp - offset)),$rest"
-done <"$live_csv" >"$shifted"
-awk -F, -v label="$label" -v max_frames="$max_frames" -v max_m="$max_m" '
+eval_csv=$1 live_csv=$2 offset=$3 cam=$4 label=$5 max_frames=${6:-2} max_m=${7:-0.05} min_meas=${8:-0}
+# Integer stamps above 2^53: awk's doubles would round them, so stamps become 0.1 ms keys here with bash's
+# 64-bit arithmetic (a video source's i/fps stamps and a dataset's can differ by a nanosecond).
+keyed=$(mktemp -d)
+trap 'rm -rf "$keyed"' EXIT
+key() {  # FILE OFFSET -> FILE with the first column as (stamp - offset) in 0.1 ms
+  while IFS=, read -r stamp rest; do
+    [[ "$stamp" == \#* ]] && continue
+    echo "$(((stamp - $2 + 50000) / 100000)),$rest"
+  done <"$1"
+}
+key "$cam" 0 >"$keyed/cam"
+key "$eval_csv" 0 >"$keyed/eval"
+key "$live_csv" "$offset" >"$keyed/live"
+awk -F, -v label="$label" -v max_frames="$max_frames" -v max_m="$max_m" -v min_meas="$min_meas" '
   FNR == 1 && FILENAME != prev { file++; prev = FILENAME }
-  /^#/ { next }
-  file == 1 { frame[$1] = FNR - 2; next }           # cam0/data.csv: stamp -> frame index
+  file == 1 { frame[$1] = FNR - 1; next }           # cam0/data.csv: stamp -> frame index
   {
     k = file - 1                                      # 1 = msl-eval, 2 = live
     if (!(k in first)) first[k] = $1
     rows[k, $2]++
-    x[k, $1, $2] = $12; y[k, $1, $2] = $13; seen[k, $1, $2] = 1
+    x[k, $1, $2] = $12; y[k, $1, $2] = $13; seen[k, $1, $2] = 1; meas[k, $1, $2] = $4
   }
   END {
     for (key in rows) { split(key, p, SUBSEP); if (rows[key] > best[p[1]]) { best[p[1]] = rows[key]; id[p[1]] = p[2] } }
@@ -35,13 +41,17 @@ awk -F, -v label="$label" -v max_frames="$max_frames" -v max_m="$max_m" '
     for (key in seen) {
       split(key, p, SUBSEP)
       if (p[1] != 1 || p[3] != id[1] || !((2, p[2], id[2]) in seen)) continue
+      common++
+      if (meas[1, p[2], p[3]] + 0 < min_meas + 0) continue
       dx = x[1, p[2], id[1]] - x[2, p[2], id[2]]; dy = y[1, p[2], id[1]] - y[2, p[2], id[2]]
       e = sqrt(dx * dx + dy * dy); n++; if (e > worst) worst = e
     }
     printf "%s: first track at frame %d (msl-eval) and %d (live); ball track %d rows (msl-eval) and %d (live), " \
-           "%d frames in common, impact points at most %.4f m apart\n", label, f1, f2, best[1], best[2], n, worst
+           "%d frames in common, impact points at most %.4f m apart (%d frames with >= %d measurements)\n",
+           label, f1, f2, best[1], best[2], common, worst, n, min_meas
     if (d > max_frames) { print "FAIL: " label ": first track " d " frames apart (limit " max_frames ")" > "/dev/stderr"; bad = 1 }
-    if (n < best[1] / 2) { print "FAIL: " label ": only " n " common frames of " best[1] > "/dev/stderr"; bad = 1 }
+    if (common < best[1] / 2) { print "FAIL: " label ": only " common " common frames of " best[1] > "/dev/stderr"; bad = 1 }
+    if (n == 0) { print "FAIL: " label ": no common frame to compare" > "/dev/stderr"; bad = 1 }
     if (worst > max_m) { print "FAIL: " label ": impact points " worst " m apart (limit " max_m ")" > "/dev/stderr"; bad = 1 }
     exit bad
-  }' "$cam" "$eval_csv" "$shifted"
+  }' "$keyed/cam" "$keyed/eval" "$keyed/live"

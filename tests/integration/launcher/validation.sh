@@ -32,14 +32,48 @@ for ok in demo example; do
   grep -q -- "--set node.domain_id=$domain" "$work/out" || fail "$ok.yaml: domain not passed"
   echo "ok $ok.yaml validates"
 done
-# The intended deployments: the only errors allowed are components not built yet.
-for intended in sim robot dataset replay; do
+# Every shipped deployment validates, each node's parameters included (--check-params).
+dataset=$(cd "$deployments/../../.." && pwd)/shared/datasets/keeper_lob_s101
+for shipped in sim robot dataset replay; do
   rc=0
-  "$launch" "$deployments/$intended.yaml" --dry-run --set DATASET=/tmp --set domain_id="$domain" >"$work/out" 2>"$work/err" || rc=$?
-  other=$(grep -F "$deployments/$intended.yaml:" "$work/err" | grep -vE "executable 'msl_[a-z_]+' not found|no such file: .*/config/[a-z_]+\.yaml" || true)
-  [ -z "$other" ] || fail "$intended.yaml: $other"
-  echo "ok $intended.yaml: exit $rc, $(grep -c "not found" "$work/err" || true) executables not built yet"
+  "$launch" "$deployments/$shipped.yaml" --dry-run --set DATASET="$dataset" --set RECORDING="$deployments/../player.yaml" \
+    --set domain_id="$domain" >"$work/out" 2>"$work/err" || rc=$?
+  [ "$rc" -eq 0 ] || fail "$shipped.yaml: exit $rc: $(cat "$work/err")"
+  grep -q "parameters: checked with --check-params" "$work/out" || fail "$shipped.yaml: no parameter check in the plan"
+  echo "ok $shipped.yaml validates"
 done
+# A misspelt key in a copy of robot.yaml: the camera driver's own schema rejects it, named by file, line, key.
+sed 's/      v4l2.device: /      v4l2.devcie: /' "$deployments/robot.yaml" >"$work/robot.yaml"
+line=$(grep -n "v4l2.devcie" "$work/robot.yaml" | cut -d: -f1)
+sed -i "s|^    config: ../|    config: $deployments/../|" "$work/robot.yaml"
+sed -i "s|\${DEPLOYMENT_DIR}/../robots|$deployments/../robots|" "$work/robot.yaml"
+rc=0
+"$launch" "$work/robot.yaml" --dry-run --set domain_id="$domain" >"$work/out" 2>"$work/err" || rc=$?
+[ "$rc" -eq 2 ] || fail "misspelt robot.yaml: exit $rc: $(cat "$work/err")"
+grep -qF "$work/robot.yaml:$line: key 'processes.camera_driver.params.v4l2.devcie': unknown key (msl_camera_driver)" \
+  "$work/err" || fail "misspelt robot.yaml: $(cat "$work/err")"
+echo "ok misspelt robot.yaml: $(head -1 "$work/err")"
+# A node after a setup step is checked right before it starts: a bad key there fails it once, no respawn.
+cat >"$work/respawn.yaml" <<YAML
+name: badconfig
+processes:
+  - name: setup
+    executable: /bin/true
+    node_options: false
+  - name: probe
+    executable: msl_probe_sub
+    params: {timeout_s: 5, no_such_key: 1}
+    depends_on: {setup: completed}
+    respawn: {policy: always, max_retries: 5, delay_s: 0.1}
+    required: true
+YAML
+rc=0
+"$launch" "$work/respawn.yaml" --set domain_id="$domain" --set log_dir="$work/badlog" >"$work/out" 2>&1 || rc=$?
+grep -qF "$work/respawn.yaml:8: key 'processes.probe.params.no_such_key': unknown key (msl_probe_sub)" "$work/out" ||
+  fail "no check before the start: $(tail -5 "$work/out")"
+starts=$(grep -c "msl-launch: pid" "$work/badlog/probe.log" || true)
+[ "$rc" -eq 1 ] && [ "$starts" -eq 0 ] || fail "exit $rc, started $starts times: $(tail -5 "$work/out")"
+echo "ok a bad key after a setup step: exit $rc, never started, not respawned"
 # A variable that must be given: dataset.yaml without DATASET.
 rc=0
 "$launch" "$deployments/dataset.yaml" --dry-run >"$work/out" 2>"$work/err" || rc=$?

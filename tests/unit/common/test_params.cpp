@@ -12,6 +12,7 @@ struct Example {
   std::string mode = "fast";
   std::vector<double> intrinsics{554.0, 554.0, 320.0, 240.0};
   std::uint32_t depth = 10;
+  std::string name = "camera";
 };
 
 class ParamsTest : public ::testing::Test {
@@ -23,6 +24,7 @@ class ParamsTest : public ::testing::Test {
     set.declare("mode", &e.mode, "mode").choices({"fast", "slow"});
     set.declare("camera.intrinsics", &e.intrinsics, "fx fy cx cy [px]").size(4);
     set.declare("queue.depth", &e.depth, "history depth").range(1, 1000);
+    set.declare("name", &e.name, "a free text");
   }
   std::string error_of(const std::string& yaml) {
     try {
@@ -70,6 +72,12 @@ TEST_F(ParamsTest, ErrorsNameSourceLineAndKey) {
   EXPECT_EQ(error_of("rate_hz: .nan\n"), "cfg.yaml:1: example: key 'rate_hz': value is not finite");
   EXPECT_NE(error_of("rate_hz: [1, 2\n").find("cfg.yaml:2: example: malformed YAML"), std::string::npos);
   EXPECT_EQ(error_of("- 1\n- 2\n"), "cfg.yaml:1: example: expected a map of parameters");
+}
+
+TEST_F(ParamsTest, EmptyOverrideIsTheEmptyString) {
+  set.apply_override("name=");  // a launcher variable left empty
+  EXPECT_EQ(e.name, "");
+  EXPECT_THROW(set.apply_override("count="), msl::params::ParameterError);  // not a number
 }
 
 TEST_F(ParamsTest, LargeIntegersAreExact) {

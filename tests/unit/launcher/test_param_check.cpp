@@ -31,12 +31,14 @@ processes:
 TEST(ParamCheck, UnknownSetKeyPointsAtItsParamLine) {
   Fixture f;
   ASSERT_EQ(f.camera().param_lines, (std::vector<int>{7, 8}));
-  const CheckRun run{2, "configuration error: --set v4l2.device=/dev/video2: camera_driver: key 'v4l2.device': "
-                        "unknown key\n"};
+  const CheckRun run{2,
+                     "configuration error: --set v4l2.device=/dev/video2: camera_driver: key 'v4l2.device': "
+                     "unknown key\n"};
   const auto e = diagnose_check(f.d, f.camera(), run);
   ASSERT_EQ(e.size(), 1u);
-  EXPECT_EQ(e[0].text(),
-            "/d/robot.yaml:8: key 'processes.camera_driver.params.v4l2.device': unknown key (msl_camera_driver)");
+  EXPECT_EQ(
+      e[0].text(),
+      "/d/robot.yaml:8: key 'processes.camera_driver.params.v4l2.device': unknown key (msl_camera_driver)");
 }
 
 TEST(ParamCheck, ConfigFileErrorKeepsItsOwnLineAndPointsAtConfig) {
@@ -52,7 +54,8 @@ TEST(ParamCheck, ConfigFileErrorKeepsItsOwnLineAndPointsAtConfig) {
 TEST(ParamCheck, NodeCheckOnAKeyTheFileDoesNotGiveAndOtherFailures) {
   Fixture f;
   auto e = diagnose_check(
-      f.d, f.camera(), {2, "configuration error: camera_driver: key 'dataset.path': required by this source\n"});
+      f.d, f.camera(),
+      {2, "configuration error: camera_driver: key 'dataset.path': required by this source\n"});
   ASSERT_EQ(e.size(), 1u);
   EXPECT_EQ(e[0].line, 3);  // the process entry
   EXPECT_EQ(e[0].key, "processes.camera_driver.params.dataset.path");
@@ -67,7 +70,8 @@ TEST(ParamCheck, ChecksOnlyNodesAndAppendsTheFlag) {
   std::vector<Command> seen;
   const auto e = check_parameters(f.d, [&seen](const std::vector<Command>& c) {
     seen = c;
-    return std::vector<CheckRun>{{2, "configuration error: --set source=v4l2: camera_driver: key 'source': bad\n"}};
+    return std::vector<CheckRun>{
+        {2, "configuration error: --set source=v4l2: camera_driver: key 'source': bad\n"}};
   });
   ASSERT_EQ(seen.size(), 1u);  // the script is not an msl node
   EXPECT_EQ(seen[0].argv.back(), "--check-params");

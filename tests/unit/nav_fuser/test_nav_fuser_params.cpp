@@ -6,9 +6,9 @@
 #include "msl/nav_fuser/nav_fuser.hpp"
 #include "msl/robot_sim/scene_truth.hpp"
 #include "msl/robot_sim/sensors.hpp"
+#include "msl/scene/robot_of_scenario.hpp"
 #include "msl/scene/scene.hpp"
 #include "nav_fuser_params.hpp"
-#include "msl/scene/robot_of_scenario.hpp"
 
 namespace msl::nav_fuser {
 namespace {

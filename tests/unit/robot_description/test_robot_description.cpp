@@ -39,12 +39,14 @@ TEST(RobotDescription, DefaultRobotIsTheSimulatorsDefaultScenarioRobot) {
   EXPECT_DOUBLE_EQ(shipped.wheels.radius_m, sim.wheels.radius_m);
   EXPECT_EQ(shipped.wheels.encoder_ticks_per_rev, sim.wheels.encoder_ticks_per_rev);
   EXPECT_DOUBLE_EQ(shipped.imu.gyroscope_noise_density, sim.imu.gyroscope_noise_density);
-  for (int i = 0; i < 16; ++i) EXPECT_NEAR(shipped.camera.T_kicker_camera[i], sim.camera.T_kicker_camera[i], 1e-9);
+  for (int i = 0; i < 16; ++i)
+    EXPECT_NEAR(shipped.camera.T_kicker_camera[i], sim.camera.T_kicker_camera[i], 1e-9);
   for (int i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(shipped.camera.intrinsics[i], sim.camera.intrinsics[i]);
   EXPECT_FALSE(shipped.start);  // a robot, not a placement
   // ... and the in-code defaults are that robot too.
   const rd::RobotDescription code;
-  for (int i = 0; i < 16; ++i) EXPECT_NEAR(code.camera.T_kicker_camera[i], sim.camera.T_kicker_camera[i], 1e-9);
+  for (int i = 0; i < 16; ++i)
+    EXPECT_NEAR(code.camera.T_kicker_camera[i], sim.camera.T_kicker_camera[i], 1e-9);
 }
 
 TEST(RobotDescription, YamlRoundTripKeepsEveryValue) {
@@ -57,7 +59,8 @@ TEST(RobotDescription, YamlRoundTripKeepsEveryValue) {
   EXPECT_EQ(back.joints.kicker, "upper_body");
   ASSERT_TRUE(back.start);
   EXPECT_NEAR(back.start->theta_rad, r.start->theta_rad, 1e-12);
-  for (int i = 0; i < 16; ++i) EXPECT_NEAR(back.camera.T_kicker_camera[i], r.camera.T_kicker_camera[i], 1e-11);
+  for (int i = 0; i < 16; ++i)
+    EXPECT_NEAR(back.camera.T_kicker_camera[i], r.camera.T_kicker_camera[i], 1e-11);
   for (int i = 0; i < 5; ++i) EXPECT_DOUBLE_EQ(back.camera.distortion[i], r.camera.distortion[i]);
 }
 
@@ -65,9 +68,10 @@ TEST(RobotDescription, BadFilesNameFileLineAndKey) {
   const std::string typo = write("msl_robot_typo.yaml", "name: r\nwheels:\n  radius: 0.05\n");
   EXPECT_NE(error_of(typo).find(typo + ":3: robot: key 'wheels.radius': unknown key"), std::string::npos)
       << error_of(typo);
-  const std::string skew = write("msl_robot_skew.yaml",
-                                 "camera: {T_kicker_camera: [1, 1, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}\n");
-  EXPECT_NE(error_of(skew).find("key 'camera.T_kicker_camera': the 3x3 part is not a rotation"), std::string::npos);
+  const std::string skew = write(
+      "msl_robot_skew.yaml", "camera: {T_kicker_camera: [1, 1, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}\n");
+  EXPECT_NE(error_of(skew).find("key 'camera.T_kicker_camera': the 3x3 part is not a rotation"),
+            std::string::npos);
   const std::string half = write("msl_robot_half_start.yaml", "start: {x_m: 1}\n");
   EXPECT_NE(error_of(half).find("key 'start'"), std::string::npos);
   EXPECT_NE(error_of("/nonexistent/robot.yaml").find("no such robot description"), std::string::npos);
@@ -101,5 +105,6 @@ TEST(RobotDescription, DatasetWriteThenReadIsTheSameRobot) {
   EXPECT_DOUBLE_EQ(back.camera.intrinsics[1], 601);
   ASSERT_TRUE(back.start);
   EXPECT_DOUBLE_EQ(back.start->theta_rad, 0.5);
-  for (int i = 0; i < 16; ++i) EXPECT_NEAR(back.camera.T_kicker_camera[i], r.camera.T_kicker_camera[i], 1e-11);
+  for (int i = 0; i < 16; ++i)
+    EXPECT_NEAR(back.camera.T_kicker_camera[i], r.camera.T_kicker_camera[i], 1e-11);
 }

@@ -1,5 +1,5 @@
-// The simulator's camera: a scenario rendered into frames. Its own library (msl_camera_synthetic), linked only
-// by the camera driver executable, so the production cores never carry the scene and renderer code.
+// The simulator's camera: a scenario rendered into frames. Its own library (msl_camera_synthetic), linked
+// only by the camera driver executable, so the production cores never carry the scene and renderer code.
 #pragma once
 
 #include <functional>

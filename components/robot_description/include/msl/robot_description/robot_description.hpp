@@ -43,12 +43,11 @@ struct Camera {
   int height_px = 480;
   double rate_hz = 30.0;
   std::array<double, 4> intrinsics{554.0, 554.0, 320.0, 240.0};  ///< fx fy cx cy [px]
-  std::array<double, 5> distortion{-0.05, 0.01, 0.0, 0.0, 0.0};   ///< k1 k2 p1 p2 k3 (plumb_bob)
+  std::array<double, 5> distortion{-0.05, 0.01, 0.0, 0.0, 0.0};  ///< k1 k2 p1 p2 k3 (plumb_bob)
   /// Optical frame -> kicker frame, row-major 4x4 (EuRoC T_BS): 0.2 m forward, 0.7 m up, pitched up 12 deg.
-  std::array<double, 16> T_kicker_camera{0.0,  0.20791169081775934, 0.9781476007338057, 0.2,
-                                         -1.0, 0.0,                 0.0,                0.0,
-                                         0.0,  -0.9781476007338057, 0.20791169081775934, 0.7,
-                                         0.0,  0.0,                 0.0,                1.0};
+  std::array<double, 16> T_kicker_camera{
+      0.0, 0.20791169081775934, 0.9781476007338057,  0.2, -1.0, 0.0, 0.0, 0.0,
+      0.0, -0.9781476007338057, 0.20791169081775934, 0.7, 0.0,  0.0, 0.0, 1.0};
 };
 
 struct Ball {
