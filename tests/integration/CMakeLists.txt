@@ -7,6 +7,9 @@ add_test(NAME integration.image_throughput_udp COMMAND ${here}/image_throughput.
 add_test(NAME integration.param_errors COMMAND ${here}/param_errors.sh ${bin} ${CMAKE_SOURCE_DIR}/tests/data/params)
 add_test(NAME integration.sigint COMMAND ${here}/sigint.sh ${bin} 63)
 add_test(NAME integration.no_scene_symbols COMMAND ${here}/no_scene_symbols.sh ${bin})
+# Every node in every start-up state, and mid-flight in a sim deployment (real time: optimised build).
+add_test(NAME integration.shutdown_states COMMAND ${here}/shutdown_states.sh ${bin} ${CMAKE_SOURCE_DIR} 67)
+set_tests_properties(integration.shutdown_states PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS realtime)
 # The /dev/shm comparison needs no other DDS process starting or stopping meanwhile.
 set_tests_properties(integration.sigint PROPERTIES RUN_SERIAL TRUE)
 # Best-effort frames: keep the CPU free of other tests while counting.
