@@ -81,3 +81,9 @@ tracker:
   goal_half_width_m: 1.0         # goal mouth half width [m]
   goal_height_m: 1.0             # goal mouth height [m]
   max_prediction_horizon_s: 3.0  # predictions further ahead are not reported [s]
+
+# Where camera poses and the camera model come from (node settings; `msl_trajectory_estimator --help` lists all).
+pose_source: tf                  # tf (world -> base_link -> kicker -> camera) | odom (/odom, the kicker angle of
+                                 # /robot/joint_states and the mount: paper eq. 1-2)
+robot: ""                        # robot description or dataset folder: mount, kicker joint, camera model before
+                                 # camera_info, ball radius and mass (instead of camera_in_kicker etc.)

@@ -31,7 +31,7 @@ if(MSL_WITH_DDS)
   target_include_directories(msl-eval PRIVATE
     ${PROJECT_SOURCE_DIR}/components/trajectory_estimator/node
     ${PROJECT_SOURCE_DIR}/components/ball_detector/node)
-  target_link_libraries(msl-eval PRIVATE msl_offline_eval msl_nav_fuser_params msl_params msl_runtime
+  target_link_libraries(msl-eval PRIVATE msl_offline_eval msl_nav_fuser_params msl_robot_description msl_params msl_runtime
                                          opencv_imgproc)
   target_compile_definitions(msl-eval PRIVATE MSL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   install(TARGETS msl-eval RUNTIME DESTINATION bin)

@@ -132,7 +132,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "msl-eval: nav_fuser.robot: %s\n", e.what());
     return 2;
   }
-  msl::trajectory_estimator::finish_estimator_params(estimator_node, &estimator);
+  try {
+    msl::trajectory_estimator::finish_estimator_params(&estimator_node, &estimator);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "msl-eval: trajectory_estimator.robot: %s\n", e.what());
+    return 2;
+  }
 
   msl::evaluation::OfflineConfig config;
   config.detector = detector.detector;

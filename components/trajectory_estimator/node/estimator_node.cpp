@@ -2,8 +2,10 @@
 
 #include <nav_msgs/msg/OdometryPubSubTypes.h>
 #include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
+#include <sensor_msgs/msg/JointStatePubSubTypes.h>
 #include <tf2_msgs/msg/TFMessagePubSubTypes.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "msl/common/ros_time.hpp"
@@ -16,6 +18,13 @@ geometry::Pose3 from_rpy(const std::vector<double>& v) {
                                Eigen::AngleAxisd(v[4], Eigen::Vector3d::UnitY()) *
                                Eigen::AngleAxisd(v[3], Eigen::Vector3d::UnitX());
   return geometry::Pose3(q, Eigen::Vector3d(v[0], v[1], v[2]));
+}
+
+geometry::Pose3 from_row_major(const std::vector<double>& m) {
+  Eigen::Matrix3d r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r(i, j) = m[static_cast<std::size_t>(i * 4 + j)];
+  return geometry::Pose3(Eigen::Quaterniond(r).normalized(), Eigen::Vector3d(m[3], m[7], m[11]));
 }
 
 geometry::Pose3 from_msg(const geometry_msgs::msg::Quaternion& q, double x, double y, double z) {
@@ -98,7 +107,8 @@ EstimatorNode::EstimatorNode(runtime::Node& node, const EstimatorParams& core,
       manager_(core),
       marker_model_(core.motion_model, core.physics),
       poses_(geometry::PoseHistoryParams{512, settings.pose_max_gap_s, settings.pose_max_extrapolation_s}),
-      camera_in_kicker_(from_rpy(settings.camera_in_kicker)) {
+      camera_in_kicker_(settings.T_kicker_camera.size() == 16 ? from_row_major(settings.T_kicker_camera)
+                                                              : from_rpy(settings.camera_in_kicker)) {
   if (settings_.fallback_intrinsics.size() == 4) {
     const auto& k = settings_.fallback_intrinsics;
     const auto& d = settings_.fallback_distortion;
@@ -145,6 +155,18 @@ EstimatorNode::EstimatorNode(runtime::Node& node, const EstimatorParams& core,
           if (auto camera = camera_in_world_from_tf()) on_camera_pose(*dynamic_stamp, *camera);
         });
   } else {
+    // Paper eq. 1-2: the camera turns with the kicker joint on the base, so /odom alone is not its pose.
+    node_.create_subscription<sensor_msgs::msg::JointStatePubSubType>(
+        topics::kJointStates, [this](const sensor_msgs::msg::JointState& js, const runtime::SampleMeta&) {
+          const auto& names = js.name();
+          const auto it = std::find(names.begin(), names.end(), settings_.kicker_joint);
+          const std::size_t i = static_cast<std::size_t>(it - names.begin());
+          if (it == names.end() || i >= js.position().size() || !std::isfinite(js.position()[i])) return;
+          const TimeNs stamp = runtime::from_ros_time(js.header().stamp());
+          if (!kicker_.empty() && stamp <= kicker_.back().first) return;  // out of order
+          kicker_.emplace_back(stamp, js.position()[i]);
+          while (kicker_.size() > 256) kicker_.pop_front();
+        });
     node_.create_subscription<nav_msgs::msg::OdometryPubSubType>(
         topics::kOdom, [this](const nav_msgs::msg::Odometry& odom, const runtime::SampleMeta&) {
           const auto& p = odom.pose().pose();
@@ -154,7 +176,14 @@ EstimatorNode::EstimatorNode(runtime::Node& node, const EstimatorParams& core,
             node_.diagnostics().increment("odom_rejected_non_finite");
             return;
           }
-          on_camera_pose(runtime::from_ros_time(odom.header().stamp()), base * camera_in_kicker_);
+          const TimeNs stamp = runtime::from_ros_time(odom.header().stamp());
+          const auto kicker = kicker_at(stamp);
+          if (!kicker) {
+            node_.diagnostics().increment("odom_without_kicker_angle");
+            return;
+          }
+          const geometry::Pose3 base_to_kicker(geometry::yaw_rotation(*kicker), Eigen::Vector3d::Zero());
+          on_camera_pose(stamp, base * base_to_kicker * camera_in_kicker_);
         });
   }
 
@@ -164,6 +193,20 @@ EstimatorNode::EstimatorNode(runtime::Node& node, const EstimatorParams& core,
   // Frames whose pose never comes are processed (and counted as dropped by the core) after max_pose_wait_s.
   node_.create_timer(0.02, [this] { flush(true); });
   node_.diagnostics().set_status(runtime::Level::kOk, "waiting for candidates");
+}
+
+std::optional<double> EstimatorNode::kicker_at(TimeNs stamp) const {
+  if (kicker_.empty()) return std::nullopt;
+  if (stamp <= kicker_.front().first) return kicker_.front().second;
+  if (stamp >= kicker_.back().first) {
+    if (stamp - kicker_.back().first > from_seconds(0.1)) return std::nullopt;  // joints stopped
+    return kicker_.back().second;
+  }
+  const auto b = std::lower_bound(kicker_.begin(), kicker_.end(), stamp,
+                                  [](const std::pair<TimeNs, double>& s, TimeNs t) { return s.first < t; });
+  const auto a = b - 1;
+  const double s = static_cast<double>(stamp - a->first) / static_cast<double>(b->first - a->first);
+  return a->second + s * (b->second - a->second);
 }
 
 std::optional<geometry::Pose3> EstimatorNode::camera_in_world_from_tf() const {

@@ -42,6 +42,9 @@ class EstimatorNode {
   void process(const PendingFrame& frame);
   void publish(const FrameOutput& out);
   std::optional<geometry::Pose3> camera_in_world_from_tf() const;
+  /// The kicker joint angle at `stamp` from /robot/joint_states (linear between samples, held 0.1 s past the
+  /// newest); none before the first sample.
+  std::optional<double> kicker_at(TimeNs stamp) const;
   void update_diagnostics();
 
   runtime::Node& node_;
@@ -52,7 +55,8 @@ class EstimatorNode {
   geometry::PoseHistory poses_;
   std::optional<geometry::PinholeCamera> camera_;
   geometry::Pose3 camera_in_kicker_;
-  std::map<std::string, Link> tf_links_;  // by child frame
+  std::map<std::string, Link> tf_links_;          // by child frame
+  std::deque<std::pair<TimeNs, double>> kicker_;  // pose_source odom: (stamp, angle [rad]), increasing
   std::deque<PendingFrame> pending_;
   std::shared_ptr<runtime::Publisher<msl_msgs::msg::BallTrackArrayPubSubType>> tracks_pub_;
   std::shared_ptr<runtime::Publisher<visualization_msgs::msg::MarkerArrayPubSubType>> markers_pub_;

@@ -1,5 +1,7 @@
 #include "estimator_params.hpp"
 
+#include "msl/robot_description/robot_description.hpp"
+
 namespace msl::trajectory_estimator {
 
 void declare_estimator_params(params::ParameterSet& s, EstimatorParams* c, EstimatorNodeParams* n) {
@@ -166,6 +168,11 @@ void declare_estimator_params(params::ParameterSet& s, EstimatorParams* c, Estim
       .range(0.001, 10);
   s.declare("pose_max_extrapolation_s", &n->pose_max_extrapolation_s, "max pose extrapolation [s]")
       .range(0, 1);
+  s.declare("robot", &n->robot,
+            "robot description (config/robots/*.yaml) or dataset folder: camera mount, kicker joint, camera "
+            "model before camera_info and ball from it ('' = the keys here)");
+  s.declare("kicker_joint", &n->kicker_joint,
+            "pose_source odom: the kicker joint's name in /robot/joint_states");
   s.declare("camera_in_kicker", &n->camera_in_kicker,
             "pose_source odom: camera in kicker x y z [m] roll pitch yaw [rad] (optical frame)")
       .size(6);
@@ -176,7 +183,17 @@ void declare_estimator_params(params::ParameterSet& s, EstimatorParams* c, Estim
   s.declare("marker_points", &n->marker_points, "points per predicted-trajectory line strip").range(2, 1000);
 }
 
-void finish_estimator_params(const EstimatorNodeParams& n, EstimatorParams* c) {
+void finish_estimator_params(EstimatorNodeParams* node, EstimatorParams* c) {
+  EstimatorNodeParams& n = *node;
+  if (!n.robot.empty()) {
+    const robot_description::RobotDescription r = robot_description::load_robot_description(n.robot);
+    n.T_kicker_camera.assign(r.camera.T_kicker_camera.begin(), r.camera.T_kicker_camera.end());
+    n.kicker_joint = r.joints.kicker;
+    n.fallback_intrinsics.assign(r.camera.intrinsics.begin(), r.camera.intrinsics.end());
+    n.fallback_distortion.assign(r.camera.distortion.begin(), r.camera.distortion.end());
+    c->physics.ball_radius_m = r.ball.radius_m;
+    c->physics.ball_mass_kg = r.ball.mass_kg;
+  }
   c->motion_model = n.motion_model == "ballistic" ? MotionModelType::kBallistic : MotionModelType::kDrag;
   c->measurement.distance_model =
       n.distance_model == "paper_small_angle" ? DistanceModel::kPaperSmallAngle : DistanceModel::kExactSphere;

@@ -20,9 +20,16 @@ struct EstimatorNodeParams {
       0.0;  ///< a frame goes once the newest pose is this close to its stamp (extrapolated) [s]
   double pose_max_gap_s = 0.1;             ///< pose history: max gap between bracketing samples [s]
   double pose_max_extrapolation_s = 0.02;  ///< pose history: max extrapolation past the newest pose [s]
+  /// Robot description file or dataset folder: the camera mount, the kicker joint's name, the camera model
+  /// before camera_info and the ball, instead of the keys below.
+  std::string robot;
+  /// pose_source odom: the kicker joint in /robot/joint_states (camera = base * Rz(kicker) * mount, eq. 1).
+  std::string kicker_joint = "kicker";
   /// Camera -> kicker extrinsic for pose_source odom: x, y, z [m], roll, pitch, yaw [rad] (z-y-x), optical
-  /// frame.
-  std::vector<double> camera_in_kicker{0.0, 0.0, 0.6, -1.5707963267948966, 0.0, -1.5707963267948966};
+  /// frame. Default: the default robot's (config/robots/default.yaml), 0.2 m forward, 0.7 m up, 12 deg up.
+  std::vector<double> camera_in_kicker{0.2, 0.0, 0.7, -1.3613568165555772, 0.0, -1.5707963267948966};
+  /// From `robot`: the mount as a row-major 4x4 (wins over camera_in_kicker).
+  std::vector<double> T_kicker_camera;
   /// Intrinsics fx, fy, cx, cy [px] used until /camera/camera_info arrives (empty: wait for camera_info).
   std::vector<double> fallback_intrinsics{};
   std::vector<double> fallback_distortion{0.0, 0.0, 0.0, 0.0, 0.0};
@@ -34,7 +41,8 @@ struct EstimatorNodeParams {
 
 /// Declares every key; enum-valued keys are strings bound to `node`, applied by finish_estimator_params.
 void declare_estimator_params(params::ParameterSet& set, EstimatorParams* core, EstimatorNodeParams* node);
-/// Copies the string-valued choices into the core struct (after loading).
-void finish_estimator_params(const EstimatorNodeParams& node, EstimatorParams* core);
+/// Copies the string-valued choices into the core struct (after loading) and applies `robot` when given
+/// (throws robot_description::DescriptionError).
+void finish_estimator_params(EstimatorNodeParams* node, EstimatorParams* core);
 
 }  // namespace msl::trajectory_estimator

@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
   msl::params::ParameterSet params("trajectory_estimator");
   msl::trajectory_estimator::declare_estimator_params(params, &core, &settings);
   msl::runtime::NodeOptions options;
-  const auto finish = [&] { msl::trajectory_estimator::finish_estimator_params(settings, &core); };
+  const auto finish = [&] { msl::trajectory_estimator::finish_estimator_params(&settings, &core); };
   if (auto code = msl::runtime::load_parameters(argc, argv, params, &options, finish)) return *code;
 
   msl::runtime::Node node(options);
