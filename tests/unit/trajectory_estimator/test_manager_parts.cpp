@@ -287,5 +287,50 @@ TEST(Lifecycle, AFailedRefitHandsOffToTheEkfInsteadOfStalling) {
   EXPECT_EQ(n.tracks_created, 1u);
 }
 
+TEST(Output, InitialStateIsTheFitsAtItsReferenceTimeAndTheApexOnlyAhead) {
+  // GIVEN a lob tracked to its landing by the default manager (drag model, EKF on the initial state)
+  std::mt19937 rng(9701);
+  const sim::RobotMotion robot = sim::static_robot();
+  const auto camera = sim::default_camera();
+  const sim::Kick kick = lob_from(0.0, Eigen::Vector2d(-7.0, 0.3));
+  const EstimatorParams params;
+  const MotionModel model(params.motion_model, params.physics);
+  TrackManager m(params);
+  std::optional<TimeNs> reference;
+  int ekf_outputs = 0, rising = 0, falling = 0;
+  double worst_m = 0.0;
+  for (int k = 1; k / sim::kFps < kick.impact_time(); ++k) {
+    const double t = k / sim::kFps;
+    auto c = sim::render(kick.at(t).head<3>(), robot.camera_pose(t), camera, &rng, kSigma);
+    if (!c) continue;
+    for (const TrackOutput& o :
+         m.process_frame(sim::stamp_of(t), robot.camera_pose(t), camera, {*c}).tracks) {
+      if (o.phase != TrackPhase::kEkf) continue;
+      ++ekf_outputs;
+      // THEN the published initial state is the filter's state at its reference time (paper 3.5): a time
+      // before this frame that stays while the EKF runs, from which the model gives this frame's estimate
+      EXPECT_LT(o.initial.stamp, o.estimate.stamp);
+      if (!reference) reference = o.initial.stamp;
+      EXPECT_EQ(o.initial.stamp, *reference);
+      Vector7d x;
+      x << o.initial.state, o.drag_coefficient;
+      const Vector6d now = model.propagate_flight(x, to_seconds(o.estimate.stamp - o.initial.stamp), nullptr);
+      worst_m = std::max(worst_m, (now.head<3>() - o.estimate.state.head<3>()).norm());
+      // ... and an apex only while the ball still rises.
+      const bool ahead = o.estimate.state[5] > 0.0;
+      EXPECT_EQ(o.apex.has_value(), ahead) << "vz " << o.estimate.state[5];
+      (ahead ? rising : falling)++;
+    }
+  }
+  std::printf(
+      "[output] %d ekf outputs (%d rising, %d falling), reference %.3f s, initial state -> estimate "
+      "within %.2g m\n",
+      ekf_outputs, rising, falling, reference ? to_seconds(*reference) : -1.0, worst_m);
+  EXPECT_GE(ekf_outputs, 10);
+  EXPECT_GT(rising, 0);
+  EXPECT_GT(falling, 0);
+  EXPECT_LT(worst_m, 1e-6);
+}
+
 }  // namespace
 }  // namespace msl::trajectory_estimator
