@@ -10,6 +10,9 @@ add_test(NAME integration.no_scene_symbols COMMAND ${here}/no_scene_symbols.sh $
 # Every node in every start-up state, and mid-flight in a sim deployment (real time: optimised build).
 add_test(NAME integration.shutdown_states COMMAND ${here}/shutdown_states.sh ${bin} ${CMAKE_SOURCE_DIR} 67)
 set_tests_properties(integration.shutdown_states PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS realtime)
+# The README's quick start command (builds nothing new: the tree it uses is this one).
+add_test(NAME integration.quickstart_run COMMAND ${here}/quickstart_run.sh ${CMAKE_SOURCE_DIR} 68)
+set_tests_properties(integration.quickstart_run PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE LABELS realtime)
 # pose_source odom (with the kicker joint) gives the tf tracks on a turning kicker (a sim run: real time).
 add_test(NAME integration.estimator_pose_source COMMAND ${here}/pose_source.sh ${bin} ${CMAKE_SOURCE_DIR} 105)
 set_tests_properties(integration.estimator_pose_source PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE LABELS realtime)

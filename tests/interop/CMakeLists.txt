@@ -33,7 +33,8 @@ foreach(t ${types})
   set(dir ${c_out}/${pkg}/msg)
   add_custom_command(OUTPUT ${dir}/${name}.c ${dir}/${name}.h
     COMMAND ${CMAKE_COMMAND} -E make_directory ${dir}
-    COMMAND ${IDLC} -I ${idl_out} -o ${dir} ${idl_out}/${pkg}/msg/${name}.idl
+    # -x final: what the types are (plain CDR, as rosidl and fastddsgen make them); idlc says so 18 times otherwise
+    COMMAND ${IDLC} -x final -I ${idl_out} -o ${dir} ${idl_out}/${pkg}/msg/${name}.idl
     DEPENDS ${rewritten_all} VERBATIM)
   list(APPEND sources ${dir}/${name}.c)
 endforeach()

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <filesystem>
 #include <fstream>
 
 #include "msl/scene/dataset_export.hpp"
@@ -28,7 +29,10 @@ int main(int argc, char** argv) {
       const std::string yaml =
           "# robot of scenario " + std::string(argv[1]) + " (msl_scene_export)\n" +
           msl::robot_description::to_yaml(msl::scene::robot_description(msl::scene::load_scenario(argv[1])));
-      std::ofstream out(argv[3]);
+      const std::filesystem::path file(argv[3]);
+      std::error_code ec;
+      if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
+      std::ofstream out(file);
       if (!(out << yaml)) throw std::runtime_error(std::string("cannot write ") + argv[3]);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "msl_scene_export: %s\n", e.what());
