@@ -52,3 +52,39 @@ if(MSL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Install on the robot PC: the executables, config/ (components, deployments, scenarios, robots), the IDL and
+# the msl_msgs ROS 2 package, and the systemd unit msl-launch@.service. `cpack` in a build tree makes the .deb.
+include(GNUInstallDirs)
+set(msl_programs msl-launch msl-eval msl-export msl_landing_crlb msl_camera_driver msl_ball_detector msl_nav_fuser
+                 msl_trajectory_estimator msl_recorder msl_player msl_robot_sim msl_sim_report msl_scene_export
+                 msl_probe_pub msl_probe_sub)
+foreach(program ${msl_programs})
+  if(TARGET ${program})
+    install(TARGETS ${program} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endforeach()
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/msl/config PATTERN systemd EXCLUDE)
+install(DIRECTORY idl/ DESTINATION ${CMAKE_INSTALL_DATADIR}/msl/idl PATTERN CMakeLists.txt EXCLUDE)
+install(FILES idl/msl_msgs/CMakeLists.txt DESTINATION ${CMAKE_INSTALL_DATADIR}/msl/idl/msl_msgs)
+# The unit names absolute paths: written at install time, for the prefix installed to (cpack: /usr).
+set(MSL_SYSTEMD_UNIT_DIR lib/systemd/system CACHE STRING "where msl-launch@.service goes, in the prefix")
+install(CODE "
+  set(MSL_BINDIR \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}\")
+  set(MSL_DEPLOYMENTS_DIR \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/msl/config/deployments\")
+  set(unit \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${MSL_SYSTEMD_UNIT_DIR}/msl-launch@.service\")
+  message(STATUS \"Installing: \${unit}\")
+  configure_file(\"${CMAKE_SOURCE_DIR}/config/systemd/msl-launch@.service\" \"\${unit}\" @ONLY)
+")
+
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME msl-ball-perception)
+set(CPACK_PACKAGE_VENDOR "MSL ball perception team")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Real-time 3D ball trajectory estimation for RoboCup MSL over DDS")
+set(CPACK_PACKAGE_CONTACT "MSL ball perception team <msl@localhost>")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+# Dependencies on Debian's runtime packages, read off the executables' shared libraries (dpkg-shlibdeps).
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+include(CPack)

@@ -17,6 +17,4 @@ if(MSL_WITH_DDS)
   target_compile_definitions(msl-launch PRIVATE
     MSL_DEPLOYMENTS_DIR="${PROJECT_SOURCE_DIR}/config/deployments"
     MSL_BUILD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  install(TARGETS msl-launch RUNTIME DESTINATION bin)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/deployments/ DESTINATION share/msl/deployments)
 endif()

@@ -7,7 +7,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 flavour=${1:-release}
 
-# docker/Dockerfile's build stage installs this same list (less nodejs/npm): keep them in step.
+# docker/Dockerfile's build stage installs this same list (less nodejs/npm, chromium and the packaging tools,
+# which only tests use): keep them in step.
 packages=(
   cmake ninja-build g++ ccache pkg-config git
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
@@ -16,6 +17,7 @@ packages=(
   procps iproute2
   cyclonedds-dev cyclonedds-tools zlib1g-dev libzstd-dev liblz4-dev
   chromium
+  dpkg-dev file systemd
 )
 missing=()
 for p in "${packages[@]}"; do

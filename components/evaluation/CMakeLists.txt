@@ -34,5 +34,4 @@ if(MSL_WITH_DDS)
   target_link_libraries(msl-eval PRIVATE msl_offline_eval msl_nav_fuser_params msl_robot_description msl_params msl_runtime
                                          opencv_imgproc)
   target_compile_definitions(msl-eval PRIVATE MSL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  install(TARGETS msl-eval RUNTIME DESTINATION bin)
 endif()

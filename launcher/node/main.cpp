@@ -67,8 +67,9 @@ std::string self_dir() {
 std::string find_deployment(const std::string& arg) {
   std::error_code ec;
   if (fs::is_regular_file(arg, ec) || arg.find('/') != std::string::npos) return arg;
+  // Installed first (an installed msl-launch runs the installed files), then the source tree it was built from.
   for (const fs::path& dir :
-       {fs::path(MSL_DEPLOYMENTS_DIR), fs::path(self_dir()) / "../share/msl/deployments"}) {
+       {fs::path(self_dir()) / "../share/msl/config/deployments", fs::path(MSL_DEPLOYMENTS_DIR)}) {
     for (const std::string& name : {arg, arg + ".yaml"})
       if (fs::is_regular_file(dir / name, ec)) return (dir / name).lexically_normal().string();
   }

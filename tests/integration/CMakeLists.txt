@@ -51,3 +51,6 @@ add_subdirectory(camera)
 
 # Every file in config/deployments started by a test (after camera/: it uses its video writer).
 add_subdirectory(deployments)
+
+# The .deb: built, unpacked, its dataset.yaml run, its systemd unit verified.
+add_subdirectory(install)

@@ -14,6 +14,7 @@
 
 #include "ball_detector_node.hpp"
 #include "estimator_params.hpp"
+#include "msl/common/install_paths.hpp"
 #include "msl/evaluation/html_report.hpp"
 #include "msl/evaluation/offline_metrics.hpp"
 #include "msl/evaluation/offline_run.hpp"
@@ -45,7 +46,7 @@ bool write_file(const fs::path& p, const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string dataset, out_dir, config_dir = MSL_CONFIG_DIR;
+  std::string dataset, out_dir, config_dir = msl::install::config_dir(MSL_CONFIG_DIR);
   std::vector<std::string> overrides;
   double match_radius_m = 1.0;
   bool quiet = false;

@@ -15,6 +15,7 @@
 #include <map>
 
 #include "exporter.hpp"
+#include "msl/common/install_paths.hpp"
 
 namespace {
 int usage(const char* argv0) {
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
   msl::recorder::ExportOptions options;
   bool list = false;
   std::string topic;
-  std::string nav_config = std::string(MSL_CONFIG_DIR) + "/nav_fuser.yaml";
+  std::string nav_config = msl::install::config_dir(MSL_CONFIG_DIR) + "/nav_fuser.yaml";
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
