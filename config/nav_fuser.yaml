@@ -40,10 +40,11 @@ input:
   time_jump_accept_count: 5
   max_buffered: 256
 camera:
-  # camera optical frame -> kicker, row-major 4x4 (EuRoC T_BS); 0.15 m forward, 0.6 m up, pitched up 10 deg
-  T_kicker_camera: [0.0, 0.17364817766693033, 0.984807753012208, 0.15,
+  # camera optical frame -> kicker, row-major 4x4 (EuRoC T_BS); the default robot's: 0.2 m forward, 0.7 m up,
+  # pitched up 12 deg (config/robots/default.yaml)
+  T_kicker_camera: [0.0, 0.20791169081775934, 0.97814760073380569, 0.2,
                     -1.0, 0.0, 0.0, 0.0,
-                    0.0, -0.984807753012208, 0.17364817766693033, 0.6,
+                    0.0, -0.97814760073380569, 0.20791169081775934, 0.7,
                     0.0, 0.0, 0.0, 1.0]
   history_capacity: 512
   history_max_gap_s: 0.1

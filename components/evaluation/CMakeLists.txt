@@ -11,7 +11,7 @@ target_include_directories(msl_offline_eval PUBLIC include)
 target_link_libraries(msl_offline_eval
   PUBLIC msl_evaluation msl_ball_detector_core msl_camera_driver_core msl_nav_fuser_core
          msl_trajectory_estimator_core msl_geometry
-  PRIVATE msl_robot_sim_core yaml-cpp)
+  PRIVATE msl_robot_sim_core msl_dataset msl_robot_description)
 target_compile_features(msl_offline_eval PUBLIC cxx_std_17)
 
 # The landing-point bound of a scenario's kicks or a dataset's first flight (used by the end-to-end tests).

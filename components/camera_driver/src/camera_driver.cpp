@@ -10,6 +10,9 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "msl/dataset/dataset.hpp"
+#include "msl/robot_description/robot_description.hpp"
+
 namespace msl::camera_driver {
 
 namespace fs = std::filesystem;
@@ -41,34 +44,20 @@ cv::Mat to_bgr(const cv::Mat& img) {
 class DatasetSource : public FrameSource {
  public:
   explicit DatasetSource(const std::string& folder) {
-    dir_ = fs::path(folder);
-    if (fs::exists(dir_ / "cam0" / "data.csv")) dir_ /= "cam0";
-    const fs::path csv = dir_ / "data.csv";
-    std::ifstream in(csv);
-    if (!in) throw SourceError("dataset: cannot open " + csv.string());
-    std::string line;
-    int n = 0;
-    while (std::getline(in, line)) {
-      ++n;
-      line = trim(line);
-      if (line.empty() || line[0] == '#') continue;
-      const auto comma = line.find(',');
-      if (comma == std::string::npos)
-        throw SourceError(csv.string() + ":" + std::to_string(n) + ": expected stamp,filename");
-      try {
-        entries_.push_back({std::stoll(line.substr(0, comma)), trim(line.substr(comma + 1))});
-      } catch (const std::exception&) {
-        throw SourceError(csv.string() + ":" + std::to_string(n) + ": bad timestamp");
-      }
+    try {
+      entries_ = dataset::read_images(folder);
+    } catch (const dataset::DatasetError& e) {
+      throw SourceError(std::string("dataset: ") + e.what());
     }
-    if (entries_.empty()) throw SourceError("dataset: " + csv.string() + " lists no images");
+    images_ = dataset::image_folder(folder);
+    dir_ = fs::path(images_).parent_path();
     if (fs::exists(dir_ / "sensor.yaml"))
       calibration_ = load_euroc_camera_yaml((dir_ / "sensor.yaml").string());
   }
   ReadResult read(TimeNs, Frame* out) override {
     if (next_ >= entries_.size()) return {ReadStatus::kEnd, "dataset finished"};
-    const Entry& e = entries_[next_++];
-    const fs::path p = dir_ / "data" / e.file;
+    const dataset::ImageEntry& e = entries_[next_++];
+    const fs::path p = fs::path(images_) / e.file;
     const cv::Mat img = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
     if (img.empty()) return {ReadStatus::kSkipped, "unreadable or corrupt image " + p.string()};
     out->bgr = to_bgr(img);
@@ -86,12 +75,9 @@ class DatasetSource : public FrameSource {
   }
 
  private:
-  struct Entry {
-    TimeNs stamp;
-    std::string file;
-  };
-  fs::path dir_;
-  std::vector<Entry> entries_;
+  fs::path dir_;  // cam0
+  std::string images_;
+  std::vector<dataset::ImageEntry> entries_;
   std::size_t next_ = 0;
   std::optional<CameraCalibration> calibration_;
 };
@@ -286,35 +272,19 @@ CameraCalibration load_opencv_calibration(const std::string& path) {
 }
 
 CameraCalibration load_euroc_camera_yaml(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SourceError("calibration: cannot open " + path);
-  std::stringstream ss;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("%YAML", 0) == 0) continue;
-    ss << line << "\n";
-  }
   try {
-    const YAML::Node y = YAML::Load(ss.str());
+    const robot_description::Camera cam = robot_description::read_camera_sensor_yaml(path);
     CameraCalibration c;
-    const auto res = y["resolution"].as<std::vector<int>>();
-    const auto k = y["intrinsics"].as<std::vector<double>>();
-    if (res.size() != 2 || k.size() != 4)
-      throw SourceError("calibration: " + path + ": bad resolution or intrinsics");
-    c.width = res[0];
-    c.height = res[1];
-    c.fx = k[0];
-    c.fy = k[1];
-    c.cx = k[2];
-    c.cy = k[3];
-    if (y["distortion_coefficients"]) {
-      auto d = y["distortion_coefficients"].as<std::vector<double>>();
-      d.resize(5, 0.0);
-      c.distortion = d;
-    }
+    c.width = cam.width_px;
+    c.height = cam.height_px;
+    c.fx = cam.intrinsics[0];
+    c.fy = cam.intrinsics[1];
+    c.cx = cam.intrinsics[2];
+    c.cy = cam.intrinsics[3];
+    c.distortion.assign(cam.distortion.begin(), cam.distortion.end());
     return c;
-  } catch (const YAML::Exception& e) {
-    throw SourceError("calibration: " + path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  } catch (const robot_description::DescriptionError& e) {
+    throw SourceError(std::string("calibration: ") + e.what());
   }
 }
 

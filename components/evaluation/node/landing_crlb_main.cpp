@@ -78,8 +78,8 @@ int dataset_bound(const std::string& root, int frames, double centre_sigma, doub
                   bool known_cd, double cd) {
   namespace fs = std::filesystem;
   const ev::DatasetInfo info = ev::load_dataset_info(root);
-  const auto ball = ev::load_ball_truth((fs::path(root) / "ball0/data.csv").string());
-  const auto robot = ev::load_robot_truth((fs::path(root) / "robot0/data.csv").string());
+  const auto ball = ev::load_ball_truth(root);
+  const auto robot = ev::load_robot_truth(root);
   const auto kicker = ev::load_kicker_samples(root);
   if (ball.size() < 2 || robot.size() < 2 || kicker.size() < 2 || !info.T_kicker_camera)
     throw std::runtime_error(root + ": needs ball0 and robot0 truth, joints0 and cam0's T_BS");

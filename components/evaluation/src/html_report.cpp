@@ -569,8 +569,8 @@ std::string html_report(const RunResult& run, const Metrics& m, const ReportOpti
                                                                 : "#bbb";
           const double s = secs(f.stamp);
           tl.rect(s, y + 0.15, s + frame_dt, y + 0.85, colour, t.updated ? 1.0 : 0.45,
-                  "track " + std::to_string(t.id) + " " + phase_name(t.phase) + " at " + fmt(s) + " s" +
-                      (t.updated ? "" : " (no update)"));
+                  "track " + std::to_string(t.id) + " " + trajectory_estimator::to_string(t.phase) + " at " +
+                      fmt(s) + " s" + (t.updated ? "" : " (no update)"));
         }
     }
     tl.legend("ml", "#e90");

@@ -1,5 +1,7 @@
 #include "msl/evaluation/offline_metrics.hpp"
 
+#include "msl/dataset/track_csv.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -252,29 +254,26 @@ std::vector<TrackLife> track_lives(const RunResult& run) {
 }
 
 void write_tracks_csv(std::ostream& out, const RunResult& run) {
-  out << "#timestamp [ns],track_id,phase,measurements,p_x [m],p_y [m],p_z [m],v_x [m s^-1],v_y [m s^-1],"
-         "v_z [m s^-1],impact_timestamp [ns],impact_x [m],impact_y [m],impact_sigma_x [m],impact_sigma_y [m],"
-         "nis,confidence,segment,motion,drag_coefficient,drag_coefficient_sigma\n";
-  char b[512];
+  out << dataset::kTrackCsvHeader << "\n";
   for (const FrameRecord& f : run.frames) {
     for (const te::TrackOutput& t : f.tracks) {
-      const auto& x = t.estimate.state;
-      std::snprintf(b, sizeof b, "%lld,%u,%s,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,",
-                    static_cast<long long>(f.stamp), t.id, phase_name(t.phase), t.measurements, x[0], x[1],
-                    x[2], x[3], x[4], x[5]);
-      out << b;
-      if (t.impact) {
-        std::snprintf(b, sizeof b, "%lld,%.6f,%.6f,%.6f,%.6f,", static_cast<long long>(t.impact->stamp),
-                      t.impact->point.x(), t.impact->point.y(),
-                      std::sqrt(std::max(0.0, t.impact->covariance(0, 0))),
-                      std::sqrt(std::max(0.0, t.impact->covariance(1, 1))));
-        out << b;
-      } else {
-        out << ",,,,,";
-      }
-      std::snprintf(b, sizeof b, "%.4f,%.4f,%d,%s,%.4f,%.4f\n", t.nis, t.confidence, t.segment,
-                    te::to_string(t.motion), t.drag_coefficient, t.drag_coefficient_sigma);
-      out << b;
+      dataset::TrackCsvRow r;
+      r.stamp = f.stamp;
+      r.id = t.id;
+      r.phase = static_cast<std::uint8_t>(t.phase);
+      r.measurements = t.measurements;
+      for (int i = 0; i < 3; ++i) r.p[i] = t.estimate.state[i], r.v[i] = t.estimate.state[3 + i];
+      if (t.impact)
+        r.impact = dataset::TrackCsvImpact{t.impact->stamp, t.impact->point.x(), t.impact->point.y(),
+                                           std::sqrt(std::max(0.0, t.impact->covariance(0, 0))),
+                                           std::sqrt(std::max(0.0, t.impact->covariance(1, 1)))};
+      r.nis = t.nis;
+      r.confidence = t.confidence;
+      r.segment = t.segment;
+      r.motion = t.motion == te::TrackMotion::kRolling ? 1 : 0;
+      r.drag_coefficient = t.drag_coefficient;
+      r.drag_coefficient_sigma = t.drag_coefficient_sigma;
+      out << dataset::track_csv_line(r) << "\n";
     }
   }
 }

@@ -1,7 +1,5 @@
 #include "msl/evaluation/offline_run.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -10,49 +8,15 @@
 #include <fstream>
 #include <sstream>
 
+#include "msl/dataset/dataset.hpp"
 #include "msl/evaluation/flight_evaluator.hpp"
 #include "msl/nav_fuser/nav_fuser.hpp"
+#include "msl/robot_description/robot_description.hpp"
 #include "msl/robot_sim/dataset.hpp"
 
 namespace msl::evaluation {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-// EuRoC YAML files may start with "%YAML:1.0", which yaml-cpp rejects.
-std::optional<YAML::Node> load_euroc_yaml(const fs::path& path, bool required) {
-  std::ifstream in(path);
-  if (!in) {
-    if (required) throw DatasetError(path.string() + ": cannot open");
-    return std::nullopt;
-  }
-  std::stringstream ss;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.rfind("%YAML", 0) == 0) continue;
-    ss << line << "\n";
-  }
-  try {
-    return YAML::Load(ss.str());
-  } catch (const YAML::Exception& e) {
-    throw DatasetError(path.string() + ":" + std::to_string(e.mark.line + 2) + ": " + e.msg);
-  }
-}
-
-template <typename T>
-std::optional<T> get(const YAML::Node& y, const char* key, const fs::path& file) {
-  if (!y[key]) return std::nullopt;
-  try {
-    return y[key].as<T>();
-  } catch (const YAML::Exception& e) {
-    throw DatasetError(file.string() + ":" + std::to_string(y[key].Mark().line + 1) + ": key '" + key +
-                       "': " + e.msg);
-  }
-}
-
-}  // namespace
 
 geometry::PinholeCamera pinhole_camera(const camera_driver::CameraCalibration& c) {
   std::vector<double> d = c.distortion;
@@ -66,40 +30,29 @@ DatasetInfo load_dataset_info(const std::string& root) {
   info.root = root;
   info.name = fs::path(root).lexically_normal().filename().string();
   if (info.name.empty()) info.name = fs::path(root).lexically_normal().parent_path().filename().string();
-  const fs::path dir(root);
-  const fs::path cam_yaml = dir / "cam0/sensor.yaml";
+  robot_description::DatasetSensors s;
   try {
-    info.camera = camera_driver::load_euroc_camera_yaml(cam_yaml.string());
-  } catch (const std::exception& e) {
+    s = robot_description::read_dataset_sensors(root);
+  } catch (const robot_description::DescriptionError& e) {
     throw DatasetError(e.what());
   }
-  const YAML::Node cam = *load_euroc_yaml(cam_yaml, true);
-  if (auto r = get<double>(cam, "rate_hz", cam_yaml)) info.camera_rate_hz = *r;
-  if (cam["T_BS"]) {
-    const auto data = get<std::vector<double>>(cam["T_BS"], "data", cam_yaml);
-    if (!data || data->size() != 16) throw DatasetError(cam_yaml.string() + ": T_BS.data needs 16 numbers");
-    std::array<double, 16> m{};
-    std::copy(data->begin(), data->end(), m.begin());
-    info.T_kicker_camera = m;
-  }
-  const fs::path joints_yaml = dir / "joints0/sensor.yaml";
-  if (auto j = load_euroc_yaml(joints_yaml, false)) {
-    info.wheel_radius_m = get<double>(*j, "wheel_radius", joints_yaml);
-    info.wheel_separation_m = get<double>(*j, "wheel_separation", joints_yaml);
-    info.encoder_ticks_per_rev = get<std::uint32_t>(*j, "encoder_ticks_per_rev", joints_yaml);
-  }
-  const fs::path imu_yaml = dir / "imu0/sensor.yaml";
-  if (auto i = load_euroc_yaml(imu_yaml, false)) {
-    info.gyro_noise_density = get<double>(*i, "gyroscope_noise_density", imu_yaml);
-    info.gyro_random_walk = get<double>(*i, "gyroscope_random_walk", imu_yaml);
-  }
-  const fs::path robot_yaml = dir / "robot.yaml";
-  if (auto r = load_euroc_yaml(robot_yaml, false)) {
-    const auto x = get<double>(*r, "x", robot_yaml), y = get<double>(*r, "y", robot_yaml),
-               theta = get<double>(*r, "theta", robot_yaml);
-    if (x && y && theta) info.initial_pose = geometry::PlanarPose{*x, *y, *theta};
-    if (auto n = get<std::string>(*r, "scenario", robot_yaml)) info.name = *n;
-  }
+  const auto& k = s.camera.intrinsics;
+  info.camera.width = s.camera.width_px;
+  info.camera.height = s.camera.height_px;
+  info.camera.fx = k[0];
+  info.camera.fy = k[1];
+  info.camera.cx = k[2];
+  info.camera.cy = k[3];
+  info.camera.distortion.assign(s.camera.distortion.begin(), s.camera.distortion.end());
+  info.camera_rate_hz = s.camera.rate_hz;
+  if (s.has_mount) info.T_kicker_camera = s.camera.T_kicker_camera;
+  info.wheel_radius_m = s.wheel_radius_m;
+  info.wheel_separation_m = s.wheel_separation_m;
+  info.encoder_ticks_per_rev = s.encoder_ticks_per_rev;
+  info.gyro_noise_density = s.gyroscope_noise_density;
+  info.gyro_random_walk = s.gyroscope_random_walk;
+  if (s.start) info.initial_pose = geometry::PlanarPose{s.start->x_m, s.start->y_m, s.start->theta_rad};
+  if (s.scenario) info.name = *s.scenario;
   return info;
 }
 
@@ -118,32 +71,23 @@ void apply_dataset(const DatasetInfo& info, nav_fuser::NavFuserParams* p) {
   if (info.T_kicker_camera) p->camera.T_kicker_camera = *info.T_kicker_camera;
 }
 
-std::vector<BallTruth> load_ball_truth(const std::string& path) {
+std::vector<BallTruth> load_ball_truth(const std::string& root) {
   std::vector<BallTruth> out;
   try {
-    for (const auto& r : robot_sim::read_numeric_csv(path, 7)) {
-      BallTruth s;
-      s.stamp = static_cast<TimeNs>(r[0]);
-      s.position = {r[1], r[2], r[3]};
-      s.velocity = {r[4], r[5], r[6]};
-      if (out.empty() || s.stamp > out.back().stamp) out.push_back(s);
-    }
-  } catch (const robot_sim::DatasetError& e) {
+    for (const auto& r : dataset::read_ball_truth(root))
+      out.push_back({r.stamp, r.position_m, r.velocity_mps});
+  } catch (const dataset::DatasetError& e) {
     throw DatasetError(e.what());
   }
   return out;
 }
 
-std::vector<RobotTruth> load_robot_truth(const std::string& path) {
+std::vector<RobotTruth> load_robot_truth(const std::string& root) {
   std::vector<RobotTruth> out;
   try {
-    for (const auto& r : robot_sim::read_numeric_csv(path, 4)) {
-      RobotTruth s;
-      s.stamp = static_cast<TimeNs>(r[0]);
-      s.pose = geometry::PlanarPose{r[1], r[2], r[3]};
-      if (out.empty() || s.stamp > out.back().stamp) out.push_back(s);
-    }
-  } catch (const robot_sim::DatasetError& e) {
+    for (const auto& r : dataset::read_robot_truth(root))
+      out.push_back({r.stamp, geometry::PlanarPose{r.x_m, r.y_m, r.theta_rad}});
+  } catch (const dataset::DatasetError& e) {
     throw DatasetError(e.what());
   }
   return out;
@@ -152,8 +96,8 @@ std::vector<RobotTruth> load_robot_truth(const std::string& path) {
 std::vector<KickerSample> load_kicker_samples(const std::string& root) {
   std::vector<KickerSample> out;
   try {
-    for (const auto& j : robot_sim::load_robot_dataset(root).joints) out.push_back({j.t, j.kicker_rad});
-  } catch (const robot_sim::DatasetError& e) {
+    for (const auto& j : dataset::read_joints(root)) out.push_back({j.stamp, j.kicker_rad});
+  } catch (const dataset::DatasetError& e) {
     throw DatasetError(e.what());
   }
   return out;
@@ -204,28 +148,13 @@ std::optional<BallTruth> interpolate_truth(const std::vector<BallTruth>& truth, 
   return out;
 }
 
-const char* phase_name(trajectory_estimator::TrackPhase phase) {
-  switch (phase) {
-    case trajectory_estimator::TrackPhase::kTentative:
-      return "tentative";
-    case trajectory_estimator::TrackPhase::kMl:
-      return "ml";
-    case trajectory_estimator::TrackPhase::kEkf:
-      return "ekf";
-    case trajectory_estimator::TrackPhase::kLost:
-      break;
-  }
-  return "lost";
-}
-
 RunResult run_dataset(const std::string& root, const OfflineConfig& config) {
   RunResult run;
   run.info = load_dataset_info(root);
   run.ball_radius_m = config.estimator.physics.ball_radius_m;
   const fs::path dir(root);
-  if (fs::exists(dir / "ball0/data.csv")) run.ball_truth = load_ball_truth((dir / "ball0/data.csv").string());
-  if (fs::exists(dir / "robot0/data.csv"))
-    run.robot_truth = load_robot_truth((dir / "robot0/data.csv").string());
+  run.ball_truth = load_ball_truth(root);
+  run.robot_truth = load_robot_truth(root);
 
   robot_sim::RobotDataset sensors;
   try {

@@ -13,7 +13,7 @@ target_link_libraries(msl_player PRIVATE msl_recorder_dds)
 add_library(msl_recorder_export STATIC exporter.cpp)
 target_include_directories(msl_recorder_export PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The nav fuser's parameter loader reads the wheel geometry, encoder and gyro noise that no topic carries.
-target_link_libraries(msl_recorder_export PUBLIC msl_recorder_core msl_msgs_all msl_nav_fuser_params opencv_imgcodecs
+target_link_libraries(msl_recorder_export PUBLIC msl_recorder_core msl_msgs_all msl_nav_fuser_params msl_dataset opencv_imgcodecs
                                                  opencv_imgproc)
 add_executable(msl-export export_main.cpp)
 target_link_libraries(msl-export PRIVATE msl_recorder_export)

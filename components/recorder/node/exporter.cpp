@@ -26,6 +26,8 @@
 #include <stdexcept>
 
 #include "msl/common/params.hpp"
+#include "msl/dataset/dataset.hpp"
+#include "msl/dataset/track_csv.hpp"
 #include "nav_fuser_params.hpp"
 
 namespace msl::recorder {
@@ -55,19 +57,6 @@ std::string num(double v) {
   return buf;
 }
 
-const char* phase_name(std::uint8_t phase) {
-  switch (phase) {
-    case msl_msgs::msg::BallTrack_Constants::PHASE_TENTATIVE:
-      return "tentative";
-    case msl_msgs::msg::BallTrack_Constants::PHASE_ML:
-      return "ml";
-    case msl_msgs::msg::BallTrack_Constants::PHASE_EKF:
-      return "ekf";
-    default:
-      return "lost";
-  }
-}
-
 std::unique_ptr<std::ofstream> open_out(const std::filesystem::path& path, const std::string& header) {
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
   auto out = std::make_unique<std::ofstream>(path);
@@ -77,12 +66,6 @@ std::unique_ptr<std::ofstream> open_out(const std::filesystem::path& path, const
 }
 
 }  // namespace
-
-std::string track_csv_header() {
-  return "#timestamp [ns],track_id,phase,measurements,p_x [m],p_y [m],p_z [m],v_x [m s^-1],v_y [m s^-1],"
-         "v_z [m s^-1],impact_timestamp [ns],impact_x [m],impact_y [m],impact_sigma_x [m],impact_sigma_y "
-         "[m]\n";
-}
 
 namespace {
 
@@ -178,7 +161,7 @@ ExportResult export_recording(McapReader& reader, const ExportOptions& o) {
   std::map<std::string, std::unique_ptr<std::ofstream>> track_out;
   std::map<std::string, std::string> track_name;
   for (const auto& [topic, path] : o.csv) {
-    track_out[topic] = open_out(path, track_csv_header());
+    track_out[topic] = open_out(path, std::string(dataset::kTrackCsvHeader) + "\n");
     track_name[topic] = std::filesystem::path(path).filename().string();
     result.rows[track_name[topic]] = 0;
   }
@@ -186,13 +169,9 @@ ExportResult export_recording(McapReader& reader, const ExportOptions& o) {
   const fs::path dir = staging.path;
   if (!o.dataset_dir.empty()) {
     std::filesystem::create_directories(dir / "cam0" / "data");
-    cam = open_out(dir / "cam0" / "data.csv", "#timestamp [ns],filename\n");
-    imu = open_out(dir / "imu0" / "data.csv",
-                   "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
-                   "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n");
-    std::string header = "#timestamp [ns]";
-    for (const auto& j : o.joint_names) header += "," + j + " [rad]";
-    joints = open_out(dir / "joints0" / "data.csv", header + "\n");
+    cam = open_out(dir / dataset::kImages, std::string(dataset::kImagesHeader) + "\n");
+    imu = open_out(dir / dataset::kImu, std::string(dataset::kImuHeader) + "\n");
+    joints = open_out(dir / dataset::kJoints, dataset::joints_header(o.joint_names) + "\n");
     result.rows["cam0"] = result.rows["imu0"] = result.rows["joints0"] = 0;
   }
 
@@ -228,17 +207,24 @@ ExportResult export_recording(McapReader& reader, const ExportOptions& o) {
       }
       auto& out = *it->second;
       for (const auto& t : tracks.tracks()) {
-        out << ns(tracks.header().stamp()) << "," << t.id() << "," << phase_name(t.phase()) << ","
-            << t.measurement_count() << "," << num(t.position().x()) << "," << num(t.position().y()) << ","
-            << num(t.position().z()) << "," << num(t.velocity().x()) << "," << num(t.velocity().y()) << ","
-            << num(t.velocity().z()) << ",";
+        dataset::TrackCsvRow r;
+        r.stamp = ns(tracks.header().stamp());
+        r.id = t.id();
+        r.phase = t.phase();
+        r.measurements = static_cast<int>(t.measurement_count());
+        r.p[0] = t.position().x(), r.p[1] = t.position().y(), r.p[2] = t.position().z();
+        r.v[0] = t.velocity().x(), r.v[1] = t.velocity().y(), r.v[2] = t.velocity().z();
         if (t.has_impact())
-          out << ns(t.impact_time()) << "," << num(t.impact_point().x()) << "," << num(t.impact_point().y())
-              << "," << num(std::sqrt(std::max(0.0, t.impact_covariance()[0]))) << ","
-              << num(std::sqrt(std::max(0.0, t.impact_covariance()[3])));
-        else
-          out << ",,,,";
-        out << "\n";
+          r.impact = dataset::TrackCsvImpact{ns(t.impact_time()), t.impact_point().x(), t.impact_point().y(),
+                                             std::sqrt(std::max(0.0, t.impact_covariance()[0])),
+                                             std::sqrt(std::max(0.0, t.impact_covariance()[3]))};
+        r.nis = t.last_nis();
+        r.confidence = t.confidence();
+        // segment: not on the wire (BallTrack has no such field); 0
+        r.motion = t.motion();
+        r.drag_coefficient = t.drag_coefficient();
+        r.drag_coefficient_sigma = t.drag_coefficient_sigma();
+        out << dataset::track_csv_line(r) << "\n";
         ++result.rows[track_name[c->topic]];
       }
       continue;
@@ -268,7 +254,7 @@ ExportResult export_recording(McapReader& reader, const ExportOptions& o) {
       const std::string name = stamp + ".png";
       if (!cv::imwrite((dir / "cam0" / "data" / name).string(), bgr))
         throw std::runtime_error("cannot write " + (dir / "cam0" / "data" / name).string());
-      *cam << stamp << "," << name << "\n";
+      *cam << dataset::image_line({ns(image.header().stamp()), name}) << "\n";
       image_stamps.push_back(ns(image.header().stamp()));
       if (image_frame.empty()) image_frame = image.header().frame_id();
       ++result.rows["cam0"];
@@ -307,25 +293,24 @@ ExportResult export_recording(McapReader& reader, const ExportOptions& o) {
       }
       if (ball) {
         if (!ball_truth) {
-          ball_truth = open_out(dir / "ball0" / "data.csv",
-                                "#timestamp [ns],p_x [m],p_y [m],p_z [m],v_x [m s^-1],v_y [m s^-1],"
-                                "v_z [m s^-1]\n");
+          ball_truth = open_out(dir / dataset::kBallTruth, std::string(dataset::kBallTruthHeader) + "\n");
           result.rows["ball0"] = 0;
         }
         const auto& p = ball_msg.position();
         const auto& v = ball_msg.velocity();
-        *ball_truth << ns(ball_msg.header().stamp()) << "," << exact(p.x()) << "," << exact(p.y()) << ","
-                    << exact(p.z()) << "," << exact(v.x()) << "," << exact(v.y()) << "," << exact(v.z())
+        *ball_truth << dataset::ball_line(
+                           {ns(ball_msg.header().stamp()), {p.x(), p.y(), p.z()}, {v.x(), v.y(), v.z()}})
                     << "\n";
         ++result.rows["ball0"];
       } else {
         if (!robot_truth) {
-          robot_truth = open_out(dir / "robot0" / "data.csv", "#timestamp [ns],x [m],y [m],theta [rad]\n");
+          robot_truth = open_out(dir / dataset::kRobotTruth, std::string(dataset::kRobotTruthHeader) + "\n");
           result.rows["robot0"] = 0;
         }
         const auto& pose = odom_msg.pose().pose();
-        *robot_truth << ns(odom_msg.header().stamp()) << "," << exact(pose.position().x()) << ","
-                     << exact(pose.position().y()) << "," << exact(yaw_of(pose.orientation())) << "\n";
+        *robot_truth << dataset::robot_line({ns(odom_msg.header().stamp()), pose.position().x(),
+                                             pose.position().y(), yaw_of(pose.orientation())})
+                     << "\n";
         ++result.rows["robot0"];
       }
     } else if (c->topic == o.imu_topic && s->name == "sensor_msgs/msg/Imu") {
@@ -335,8 +320,8 @@ ExportResult export_recording(McapReader& reader, const ExportOptions& o) {
       }
       const auto& w = imu_msg.angular_velocity();
       const auto& a = imu_msg.linear_acceleration();
-      *imu << ns(imu_msg.header().stamp()) << "," << num(w.x()) << "," << num(w.y()) << "," << num(w.z())
-           << "," << num(a.x()) << "," << num(a.y()) << "," << num(a.z()) << "\n";
+      *imu << dataset::imu_line({ns(imu_msg.header().stamp()), {w.x(), w.y(), w.z()}, {a.x(), a.y(), a.z()}})
+           << "\n";
       imu_stamps.push_back(ns(imu_msg.header().stamp()));
       if (accel_variance <= 0) accel_variance = imu_msg.linear_acceleration_covariance()[0];
       ++result.rows["imu0"];

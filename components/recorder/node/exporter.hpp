@@ -66,7 +66,4 @@ struct ExportResult {
 /// message names every missing item; nothing is left at DIR then).
 ExportResult export_recording(McapReader& reader, const ExportOptions& options);
 
-/// The track CSV header line of DATASET.md (with newline).
-std::string track_csv_header();
-
 }  // namespace msl::recorder

@@ -184,53 +184,77 @@ std::string to_yaml(const RobotDescription& r) {
   return s.str();
 }
 
-RobotDescription read_dataset_description(const std::string& root) {
-  RobotDescription r;
-  const fs::path dir(root);
-  r.name = dir.lexically_normal().filename().string();
-  if (r.name.empty()) r.name = dir.lexically_normal().parent_path().filename().string();
-  const fs::path cam_yaml = dir / "cam0/sensor.yaml";
+Camera read_camera_sensor_yaml(const std::string& path, bool* has_mount) {
+  const fs::path cam_yaml(path);
   const YAML::Node cam = *load_sensor_yaml(cam_yaml, true);
-  if (auto v = get<double>(cam, "rate_hz", cam_yaml)) r.camera.rate_hz = *v;
-  std::array<double, 2> resolution{static_cast<double>(r.camera.width_px),
-                                   static_cast<double>(r.camera.height_px)};
+  Camera c;
+  if (auto v = get<double>(cam, "rate_hz", cam_yaml)) c.rate_hz = *v;
+  std::array<double, 2> resolution{static_cast<double>(c.width_px), static_cast<double>(c.height_px)};
   get_array(cam, "resolution", cam_yaml, &resolution, 2);
-  r.camera.width_px = static_cast<int>(resolution[0]);
-  r.camera.height_px = static_cast<int>(resolution[1]);
+  c.width_px = static_cast<int>(resolution[0]);
+  c.height_px = static_cast<int>(resolution[1]);
   if (!cam["intrinsics"])
     throw DescriptionError(cam_yaml.string() + ": key 'intrinsics': required (fx fy cx cy)");
-  get_array(cam, "intrinsics", cam_yaml, &r.camera.intrinsics, 4);
-  if (cam["distortion_coefficients"])
-    get_array(cam, "distortion_coefficients", cam_yaml, &r.camera.distortion, 4);
+  get_array(cam, "intrinsics", cam_yaml, &c.intrinsics, 4);
+  if (cam["distortion_coefficients"]) get_array(cam, "distortion_coefficients", cam_yaml, &c.distortion, 4);
+  if (has_mount) *has_mount = static_cast<bool>(cam["T_BS"]);
   if (cam["T_BS"]) {
     const auto data = get<std::vector<double>>(cam["T_BS"], "data", cam_yaml);
     if (!data || data->size() != 16)
       throw DescriptionError(cam_yaml.string() + ": key 'T_BS.data': needs 16 numbers");
-    std::copy(data->begin(), data->end(), r.camera.T_kicker_camera.begin());
+    std::copy(data->begin(), data->end(), c.T_kicker_camera.begin());
   }
+  return c;
+}
+
+DatasetSensors read_dataset_sensors(const std::string& root) {
+  DatasetSensors s;
+  const fs::path dir(root);
+  s.camera = read_camera_sensor_yaml((dir / "cam0/sensor.yaml").string(), &s.has_mount);
   const fs::path joints_yaml = dir / "joints0/sensor.yaml";
   if (auto j = load_sensor_yaml(joints_yaml, false)) {
-    if (auto v = get<double>(*j, "wheel_radius", joints_yaml)) r.wheels.radius_m = *v;
-    if (auto v = get<double>(*j, "wheel_separation", joints_yaml)) r.wheels.separation_m = *v;
-    if (auto v = get<std::uint32_t>(*j, "encoder_ticks_per_rev", joints_yaml))
-      r.wheels.encoder_ticks_per_rev = *v;
+    s.wheel_radius_m = get<double>(*j, "wheel_radius", joints_yaml);
+    s.wheel_separation_m = get<double>(*j, "wheel_separation", joints_yaml);
+    s.encoder_ticks_per_rev = get<std::uint32_t>(*j, "encoder_ticks_per_rev", joints_yaml);
   }
   const fs::path imu_yaml = dir / "imu0/sensor.yaml";
   if (auto i = load_sensor_yaml(imu_yaml, false)) {
-    if (auto v = get<double>(*i, "rate_hz", imu_yaml)) r.imu.rate_hz = *v;
-    if (auto v = get<double>(*i, "gyroscope_noise_density", imu_yaml); v && *v > 0)
-      r.imu.gyroscope_noise_density = *v;
-    if (auto v = get<double>(*i, "gyroscope_random_walk", imu_yaml)) r.imu.gyroscope_random_walk = *v;
-    if (auto v = get<double>(*i, "accelerometer_noise_density", imu_yaml))
-      r.imu.accelerometer_noise_density = *v;
-    if (auto v = get<double>(*i, "accelerometer_random_walk", imu_yaml)) r.imu.accelerometer_random_walk = *v;
+    s.imu_rate_hz = get<double>(*i, "rate_hz", imu_yaml);
+    s.gyroscope_noise_density = get<double>(*i, "gyroscope_noise_density", imu_yaml);
+    if (s.gyroscope_noise_density && !(*s.gyroscope_noise_density > 0)) s.gyroscope_noise_density.reset();
+    s.gyroscope_random_walk = get<double>(*i, "gyroscope_random_walk", imu_yaml);
+    s.accelerometer_noise_density = get<double>(*i, "accelerometer_noise_density", imu_yaml);
+    s.accelerometer_random_walk = get<double>(*i, "accelerometer_random_walk", imu_yaml);
   }
   const fs::path robot_yaml = dir / "robot.yaml";
   if (auto y = load_sensor_yaml(robot_yaml, false)) {
     const auto x = get<double>(*y, "x", robot_yaml), yy = get<double>(*y, "y", robot_yaml),
                theta = get<double>(*y, "theta", robot_yaml);
-    if (x && yy && theta) r.start = StartPose{*x, *yy, *theta};
+    if (x && yy && theta) s.start = StartPose{*x, *yy, *theta};
+    s.scenario = get<std::string>(*y, "scenario", robot_yaml);
   }
+  return s;
+}
+
+RobotDescription read_dataset_description(const std::string& root) {
+  const DatasetSensors s = read_dataset_sensors(root);
+  RobotDescription r;
+  const fs::path dir(root);
+  r.name = s.scenario.value_or(dir.lexically_normal().filename().string());
+  if (r.name.empty()) r.name = dir.lexically_normal().parent_path().filename().string();
+  const std::array<double, 16> mount = r.camera.T_kicker_camera;
+  r.camera = s.camera;
+  if (!s.has_mount) r.camera.T_kicker_camera = mount;
+  r.wheels.radius_m = s.wheel_radius_m.value_or(r.wheels.radius_m);
+  r.wheels.separation_m = s.wheel_separation_m.value_or(r.wheels.separation_m);
+  r.wheels.encoder_ticks_per_rev = s.encoder_ticks_per_rev.value_or(r.wheels.encoder_ticks_per_rev);
+  r.imu.rate_hz = s.imu_rate_hz.value_or(r.imu.rate_hz);
+  r.imu.gyroscope_noise_density = s.gyroscope_noise_density.value_or(r.imu.gyroscope_noise_density);
+  r.imu.gyroscope_random_walk = s.gyroscope_random_walk.value_or(r.imu.gyroscope_random_walk);
+  r.imu.accelerometer_noise_density =
+      s.accelerometer_noise_density.value_or(r.imu.accelerometer_noise_density);
+  r.imu.accelerometer_random_walk = s.accelerometer_random_walk.value_or(r.imu.accelerometer_random_walk);
+  r.start = s.start;
   return r;
 }
 
@@ -268,7 +292,7 @@ void write_dataset_description(const RobotDescription& r, const std::string& roo
   if (r.start) {
     auto y = open_out(dir / "robot.yaml");
     y << "%YAML:1.0\nx: " << r.start->x_m << "\ny: " << r.start->y_m << "\ntheta: " << r.start->theta_rad
-      << "\n";
+      << "\nscenario: " << r.name << "\n";
   }
 }
 

@@ -10,7 +10,9 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "msl/dataset/dataset.hpp"
 #include "msl/scene/renderer.hpp"
+#include "msl/scene/robot_of_scenario.hpp"
 
 namespace msl::scene {
 
@@ -25,34 +27,7 @@ std::ofstream open_out(const fs::path& p) {
   return out;
 }
 
-std::string matrix_yaml(const geometry::Pose3& pose) {
-  const Eigen::Matrix3d r = pose.rotation.toRotationMatrix();
-  std::ostringstream s;
-  s << std::setprecision(12) << "T_BS:\n  cols: 4\n  rows: 4\n  data: [";
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) s << r(i, j) << ", ";
-    s << pose.translation(i) << ", ";
-  }
-  s << "0.0, 0.0, 0.0, 1.0]\n";
-  return s.str();
-}
-
 }  // namespace
-
-std::string camera_sensor_yaml(const SceneSimulator& sim) {
-  const auto& c = sim.scenario().camera;
-  const auto& k = c.intrinsics;
-  const auto& d = c.distortion;
-  std::ostringstream s;
-  s << std::setprecision(12) << "%YAML:1.0\n"
-    << "sensor_type: camera\ncomment: synthetic scenario " << sim.scenario().name << "\n"
-    << "rate_hz: " << c.rate_hz << "\nresolution: [" << k.width_px << ", " << k.height_px << "]\n"
-    << "camera_model: pinhole\nintrinsics: [" << k.fx_px << ", " << k.fy_px << ", " << k.cx_px << ", "
-    << k.cy_px << "]\ndistortion_model: radial-tangential\ndistortion_coefficients: [" << d.k1 << ", " << d.k2
-    << ", " << d.p1 << ", " << d.p2 << "]\n"
-    << matrix_yaml(sim.kicker_camera_pose());
-  return s.str();
-}
 
 ExportSummary export_dataset(const SceneSimulator& sim, const std::string& out_dir, double duration_s,
                              TimeNs time_zero_ns) {
@@ -65,8 +40,8 @@ ExportSummary export_dataset(const SceneSimulator& sim, const std::string& out_d
 
   // Camera.
   {
-    auto csv = open_out(root / "cam0/data.csv");
-    csv << "#timestamp [ns],filename\n";
+    auto csv = open_out(root / dataset::kImages);
+    csv << dataset::kImagesHeader << "\n";
     const Renderer renderer(sim);
     const int frames = static_cast<int>(std::floor(duration_s * sc.camera.rate_hz + 1e-9));
     for (int k = 0; k < frames; ++k) {
@@ -77,11 +52,9 @@ ExportSummary export_dataset(const SceneSimulator& sim, const std::string& out_d
       if (!cv::imwrite((root / "cam0/data" / name).string(), f.bgr)) {
         throw std::runtime_error("cannot write " + (root / "cam0/data" / name).string());
       }
-      csv << stamp << "," << name << "\n";
+      csv << dataset::image_line({stamp, name}) << "\n";
       ++summary.frames;
     }
-    auto yaml = open_out(root / "cam0/sensor.yaml");
-    yaml << camera_sensor_yaml(sim);
   }
 
   // IMU, joints and ground truth at the IMU rate.
@@ -90,15 +63,14 @@ ExportSummary export_dataset(const SceneSimulator& sim, const std::string& out_d
   std::mt19937_64 rng(sc.seed * 7919u + 17u);
   std::normal_distribution<double> gauss(0.0, 1.0);
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero(), accel_bias = Eigen::Vector3d::Zero();
-  auto imu_csv = open_out(root / "imu0/data.csv");
-  imu_csv << "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],a_RS_S_x [m s^-2],"
-             "a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n";
-  auto joints_csv = open_out(root / "joints0/data.csv");
-  joints_csv << "#timestamp [ns],left_wheel [rad],right_wheel [rad],kicker [rad]\n";
-  auto ball_csv = open_out(root / "ball0/data.csv");
-  ball_csv << "#timestamp [ns],p_x [m],p_y [m],p_z [m],v_x [m s^-1],v_y [m s^-1],v_z [m s^-1]\n";
-  auto robot_csv = open_out(root / "robot0/data.csv");
-  robot_csv << "#timestamp [ns],x [m],y [m],theta [rad]\n";
+  auto imu_csv = open_out(root / dataset::kImu);
+  imu_csv << dataset::kImuHeader << "\n";
+  auto joints_csv = open_out(root / dataset::kJoints);
+  joints_csv << dataset::joints_header() << "\n";
+  auto ball_csv = open_out(root / dataset::kBallTruth);
+  ball_csv << dataset::kBallTruthHeader << "\n";
+  auto robot_csv = open_out(root / dataset::kRobotTruth);
+  robot_csv << dataset::kRobotTruthHeader << "\n";
   const auto samples = static_cast<std::size_t>(std::floor(duration_s * imu.rate_hz + 1e-9));
   for (std::size_t i = 0; i < samples; ++i) {
     const TimeNs t = from_seconds(static_cast<double>(i) * dt);
@@ -111,35 +83,20 @@ ExportSummary export_dataset(const SceneSimulator& sim, const std::string& out_d
       gyro_bias(j) += gauss(rng) * imu.gyroscope_random_walk * std::sqrt(dt);
       accel_bias(j) += gauss(rng) * imu.accelerometer_random_walk * std::sqrt(dt);
     }
-    imu_csv << stamp << "," << w.x() << "," << w.y() << "," << w.z() << "," << a.x() << "," << a.y() << ","
-            << a.z() << "\n";
+    imu_csv << dataset::imu_line({stamp, w, a}) << "\n";
     const RobotTruth r = sim.robot(t);
-    joints_csv << stamp << "," << r.left_wheel_rad << "," << r.right_wheel_rad << "," << r.kicker_rad << "\n";
-    robot_csv << stamp << "," << r.pose.x_m << "," << r.pose.y_m << "," << r.pose.theta_rad << "\n";
+    joints_csv << dataset::joint_line({stamp, r.left_wheel_rad, r.right_wheel_rad, r.kicker_rad}) << "\n";
+    robot_csv << dataset::robot_line({stamp, r.pose.x_m, r.pose.y_m, r.pose.theta_rad}) << "\n";
     const BallState b = sim.ball(t);
-    ball_csv << stamp << "," << b.position_m.x() << "," << b.position_m.y() << "," << b.position_m.z() << ","
-             << b.velocity_mps.x() << "," << b.velocity_mps.y() << "," << b.velocity_mps.z() << "\n";
+    ball_csv << dataset::ball_line({stamp, b.position_m, b.velocity_mps}) << "\n";
   }
   summary.imu_samples = summary.joint_samples = samples;
-  {
-    auto y = open_out(root / "imu0/sensor.yaml");
-    y << "%YAML:1.0\nsensor_type: imu\nrate_hz: " << imu.rate_hz
-      << "\ngyroscope_noise_density: " << imu.gyroscope_noise_density
-      << "\ngyroscope_random_walk: " << imu.gyroscope_random_walk
-      << "\naccelerometer_noise_density: " << imu.accelerometer_noise_density
-      << "\naccelerometer_random_walk: " << imu.accelerometer_random_walk << "\n"
-      << matrix_yaml(geometry::Pose3());
-  }
-  {
-    auto y = open_out(root / "joints0/sensor.yaml");
-    y << "%YAML:1.0\nsensor_type: joints\nwheel_radius: " << sc.robot.wheel_radius_m
-      << "\nwheel_separation: " << sc.robot.wheel_separation_m
-      << "\nencoder_ticks_per_rev: 0\nrate_hz: " << imu.rate_hz << "\n";
-  }
-  {
-    auto y = open_out(root / "robot.yaml");
-    y << "%YAML:1.0\nx: " << sc.robot.initial_pose.x_m << "\ny: " << sc.robot.initial_pose.y_m
-      << "\ntheta: " << sc.robot.initial_pose.theta_rad << "\nscenario: " << sc.name << "\n";
+  // The sensor files: the scenario's robot, its joint angles written exactly (no encoder ticks).
+  try {
+    robot_description::write_dataset_description(robot_description(sc, 0), root.string(),
+                                                 "synthetic scenario " + sc.name);
+  } catch (const robot_description::DescriptionError& e) {
+    throw std::runtime_error(e.what());
   }
   return summary;
 }

@@ -3,7 +3,8 @@
 # moving_lob frames plus an irregular timestamps file: every frame arrives on /camera/image_raw over DDS with the
 # file's stamp, 640x480 bgr8, step 1920, and the bytes OpenCV decodes from the file; /camera/camera_info comes
 # from the calibration file and msl_ball_detector, running alongside, fits with that camera model. Then the
-# errors: a corrupt file and a timestamps file with fewer lines are startup errors (exit 1, a clear message);
+# errors: a corrupt file and a timestamps file with fewer lines are startup errors (exit 2, the configuration
+# error msl-launch does not respawn, and a clear message);
 # a truncated file plays what it has, then fails with an error line, an error on /diagnostics and exit 1.
 # Without a calibration there is no camera_info and the detector counts every frame as uncalibrated.
 # (The v4l2 source needs a device; there is none here, so it is not tested.)
@@ -72,7 +73,7 @@ echo "ok: ball_detector processed $processed frames, $uncal uncalibrated, $fits 
 head -c 20000 /dev/urandom >"$work/corrupt.avi"
 rc=0
 drive "$work/corrupt.avi" >"$work/c.out" 2>"$work/c.err" || rc=$?
-[ "$rc" -eq 1 ] || fail "corrupt video: exit $rc"
+[ "$rc" -eq 2 ] || fail "corrupt video: exit $rc"
 grep -q "camera_driver: startup error: video: OpenCV (FFmpeg) cannot open $work/corrupt.avi (corrupt or unsupported format)" "$work/c.err" ||
   fail "corrupt video message: $(grep -v '^\[' "$work/c.err" | tail -3)"
 echo "ok: corrupt video -> $(grep 'startup error' "$work/c.err")"
@@ -81,7 +82,7 @@ echo "ok: corrupt video -> $(grep 'startup error' "$work/c.err")"
 grep -v '^#' "$work/stamps.txt" | head -n $((n - 4)) >"$work/short.txt"
 rc=0
 drive "$work/clip.avi" --set video.timestamps="$work/short.txt" >"$work/s.out" 2>"$work/s.err" || rc=$?
-[ "$rc" -eq 1 ] || fail "short timestamps: exit $rc"
+[ "$rc" -eq 2 ] || fail "short timestamps: exit $rc"
 grep -q "startup error: video: timestamps file $work/short.txt has $((n - 4)) timestamps but $work/clip.avi has $n frames" "$work/s.err" ||
   fail "short timestamps message: $(tail -3 "$work/s.err")"
 echo "ok: short timestamps -> $(grep 'startup error' "$work/s.err")"

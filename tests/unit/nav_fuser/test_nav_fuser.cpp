@@ -67,9 +67,10 @@ TEST(WheelOdometry, SpeedAndYawRateFromIncrements) {
 
 TEST(NavFuserParams, DefaultCameraMountMatchesGeometry) {
   const geometry::Pose3 T = pose_from_row_major(CameraParams{}.T_kicker_camera);
-  const Eigen::Quaterniond q = geometry::optical_rotation(0.0, 10.0 * M_PI / 180.0);
+  // The default robot's mount (config/robots/default.yaml): 0.2 m forward, 0.7 m up, pitched up 12 deg.
+  const Eigen::Quaterniond q = geometry::optical_rotation(0.0, 12.0 * M_PI / 180.0);
   EXPECT_LT(T.rotation.angularDistance(q), 1e-12);
-  EXPECT_TRUE(T.translation.isApprox(Eigen::Vector3d(0.15, 0.0, 0.6)));
+  EXPECT_TRUE(T.translation.isApprox(Eigen::Vector3d(0.2, 0.0, 0.7)));
 }
 
 // GIVEN 60 s drives with gyro bias and noise (three seeds)

@@ -23,6 +23,7 @@
 #include <sstream>
 
 #include "exporter.hpp"
+#include "msl/dataset/track_csv.hpp"
 #include "msl/recorder/recording.hpp"
 
 namespace msl::recorder {
@@ -148,10 +149,20 @@ TEST_F(ExportTest, TracksImagesImuAndJointsBecomeDatasetFiles) {
   EXPECT_TRUE(r.damage.empty());
   const auto tracks = lines(dir_ / "tracks.csv");
   ASSERT_EQ(tracks.size(), 5u);
-  EXPECT_EQ(tracks[0] + "\n", track_csv_header());
-  EXPECT_EQ(tracks[1], "5000000000,7,ml,8,1.5,-2.25,0.75,8,0.5,3,,,,,");
-  EXPECT_EQ(tracks[2], "5000000000,3,lost,0,0,0,0,0,0,0,,,,,");
-  EXPECT_EQ(tracks[3], "5033333333,7,ekf,9,1.5,-2.25,1.75,8,0.5,3,5800000000,6.5,-1,0.2,0.3");
+  EXPECT_EQ(tracks[0], msl::dataset::kTrackCsvHeader);
+  // msl-eval's tracks.csv rows (one writer: msl/dataset/track_csv.hpp)
+  EXPECT_EQ(
+      tracks[1],
+      "5000000000,7,ml,8,1.500000,-2.250000,0.750000,8.000000,0.500000,3.000000,,,,,,0.0000,0.0000,0,aerial,"
+      "0.0000,0.0000");
+  EXPECT_EQ(
+      tracks[2],
+      "5000000000,3,lost,0,0.000000,0.000000,0.000000,0.000000,0.000000,0.000000,,,,,,0.0000,0.0000,0,aerial,"
+      "0.0000,0.0000");
+  EXPECT_EQ(tracks[3],
+            "5033333333,7,ekf,9,1.500000,-2.250000,1.750000,8.000000,0.500000,3.000000,5800000000,6.500000,-"
+            "1.000000,"
+            "0.200000,0.300000,0.0000,0.0000,0,aerial,0.0000,0.0000");
   const auto cam = lines(dir_ / "ds" / "cam0" / "data.csv");
   ASSERT_EQ(cam.size(), 3u);
   EXPECT_EQ(cam[0], "#timestamp [ns],filename");

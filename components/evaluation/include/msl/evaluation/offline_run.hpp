@@ -66,8 +66,9 @@ struct RobotTruth {
   TimeNs stamp = 0;
   geometry::PlanarPose pose;
 };
-std::vector<BallTruth> load_ball_truth(const std::string& path);
-std::vector<RobotTruth> load_robot_truth(const std::string& path);
+/// ball0 / robot0 of a dataset folder (none: empty); throw DatasetError.
+std::vector<BallTruth> load_ball_truth(const std::string& root);
+std::vector<RobotTruth> load_robot_truth(const std::string& root);
 /// The kicker (upper-body) joint angle of joints0 [ns, rad].
 struct KickerSample {
   TimeNs stamp = 0;
@@ -136,8 +137,5 @@ struct RunResult {
 /// (joints first at equal stamps) until the fuser's camera history reaches the frame stamp, as the live
 /// estimator waits for the pose at the image stamp. Throws DatasetError.
 RunResult run_dataset(const std::string& root, const OfflineConfig& config);
-
-/// Stable name of a phase as in tracks.csv (tentative, ml, ekf, lost).
-const char* phase_name(trajectory_estimator::TrackPhase phase);
 
 }  // namespace msl::evaluation

@@ -71,20 +71,21 @@ struct InputParams {
 
 /// Camera mount and pose history. YAML section `camera`.
 struct CameraParams {
-  /// T_kicker_camera, row-major 4x4 (EuRoC T_BS: camera optical frame -> kicker frame). Default: 0.15 m
-  /// forward, 0.6 m up, looking along kicker x, pitched up 10 degrees.
+  /// T_kicker_camera, row-major 4x4 (EuRoC T_BS: camera optical frame -> kicker frame). Default: the default
+  /// robot's (config/robots/default.yaml): 0.2 m forward, 0.7 m up, looking along kicker x, pitched up 12
+  /// deg.
   std::array<double, 16> T_kicker_camera{0.0,
-                                         0.17364817766693033,
-                                         0.98480775301220802,
-                                         0.15,  //
+                                         0.20791169081775934,
+                                         0.97814760073380569,
+                                         0.2,  //
                                          -1.0,
                                          0.0,
                                          0.0,
                                          0.0,  //
                                          0.0,
-                                         -0.98480775301220802,
-                                         0.17364817766693033,
-                                         0.6,  //
+                                         -0.97814760073380569,
+                                         0.20791169081775934,
+                                         0.7,  //
                                          0.0,
                                          0.0,
                                          0.0,

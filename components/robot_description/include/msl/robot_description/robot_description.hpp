@@ -78,8 +78,27 @@ RobotDescription load_robot_description(const std::string& path);
 /// The robot YAML form of `robot` (every key), loadable by load_robot_description.
 std::string to_yaml(const RobotDescription& robot);
 
-/// The DATASET.md sensor files of a folder: cam0/sensor.yaml (required), joints0/ and imu0/sensor.yaml,
-/// robot.yaml (start pose). Throws DescriptionError naming the file.
+/// What a DATASET.md folder's sensor files say, as written (absent keys and files: none): cam0/sensor.yaml
+/// (required, with intrinsics), joints0/ and imu0/sensor.yaml, robot.yaml. The one parser of those files.
+struct DatasetSensors {
+  Camera camera;                                       ///< T_kicker_camera: the default unless has_mount
+  bool has_mount = false;                              ///< cam0 T_BS given
+  std::optional<double> wheel_radius_m;                ///< joints0 wheel_radius
+  std::optional<double> wheel_separation_m;            ///< joints0 wheel_separation
+  std::optional<std::uint32_t> encoder_ticks_per_rev;  ///< joints0 (0 = continuous)
+  std::optional<double> imu_rate_hz;
+  std::optional<double> gyroscope_noise_density;  ///< imu0 (a 0 is "not given")
+  std::optional<double> gyroscope_random_walk;
+  std::optional<double> accelerometer_noise_density;
+  std::optional<double> accelerometer_random_walk;
+  std::optional<StartPose> start;       ///< robot.yaml x, y, theta
+  std::optional<std::string> scenario;  ///< robot.yaml `scenario` (the simulator's name for it)
+};
+/// Throws DescriptionError naming the file (and line).
+DatasetSensors read_dataset_sensors(const std::string& root);
+/// A camera sensor file (cam0/sensor.yaml: intrinsics required; resolution, rate, distortion, T_BS optional).
+Camera read_camera_sensor_yaml(const std::string& path, bool* has_mount = nullptr);
+/// The robot of a DATASET.md folder: its sensor files over the default robot. Throws DescriptionError.
 RobotDescription read_dataset_description(const std::string& root);
 /// Writes cam0/, joints0/, imu0/sensor.yaml and, with a start pose, robot.yaml (`comment` in each header).
 void write_dataset_description(const RobotDescription& robot, const std::string& root,

@@ -23,7 +23,4 @@ struct ExportSummary {
 ExportSummary export_dataset(const SceneSimulator& sim, const std::string& out_dir, double duration_s = 0.0,
                              TimeNs time_zero_ns = 0);
 
-/// cam0/sensor.yaml text for a simulator's camera (EuRoC keys, T_BS = T_kicker_camera).
-std::string camera_sensor_yaml(const SceneSimulator& sim);
-
 }  // namespace msl::scene

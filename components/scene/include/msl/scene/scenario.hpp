@@ -107,9 +107,10 @@ struct RobotMotionSpec {
 struct CameraSpec {
   geometry::CameraIntrinsics intrinsics{};
   geometry::RadTanDistortion distortion{};
-  Eigen::Vector3d position_in_kicker_m{0.15, 0.0, 0.75};
-  double yaw_rad = 0.0;     ///< optical axis yaw in the kicker frame
-  double pitch_rad = 0.25;  ///< optical axis pitch up
+  // Default mount: the default robot's (config/robots/default.yaml), 0.2 m forward, 0.7 m up, 12 deg up.
+  Eigen::Vector3d position_in_kicker_m{0.2, 0.0, 0.7};
+  double yaw_rad = 0.0;                    ///< optical axis yaw in the kicker frame
+  double pitch_rad = 0.20943951023931953;  ///< optical axis pitch up
   double rate_hz = 30.0;
   double exposure_s = 0.004;  ///< shutter time; the stamp is the exposure mid-point
   int blur_samples = 16;      ///< sub-samples per pixel (space and time) for the ball and moving objects
