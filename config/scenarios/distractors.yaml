@@ -1,6 +1,7 @@
 # Lob with orange objects in the audience and a second ball off the field, seen by a robot looking towards the
 # side of the field.
 name: distractors
+robot_description: ../robots/default.yaml   # wheels, IMU, camera and mount, ball
 seed: 33
 duration_s: 2.5
 ball: {initial_position_m: [-3.0, 3.0, 0.11]}
@@ -8,11 +9,6 @@ kicks:
   - {time_s: 0.3, position_m: [-3.0, 3.0, 0.11], speed_mps: 8.8, elevation_deg: 40.0, azimuth_deg: 195.0}
 robot:
   initial_pose: {x_m: -9.5, y_m: 1.0, theta_deg: 25.0}
-camera:
-  intrinsics: [554.0, 554.0, 320.0, 240.0]
-  distortion: [-0.05, 0.01, 0.0, 0.0, 0.0]
-  position_in_kicker_m: [0.2, 0.0, 0.7]
-  pitch_deg: 12.0
 distractors:
   - {name: second_ball, shape: sphere, radius_m: 0.11, position_m: [-2.0, 7.6, 0.11], color_bgr: [0, 110, 255]}
   - {name: balloon, shape: sphere, radius_m: 0.18, position_m: [1.0, 9.7, 2.0], color_bgr: [10, 100, 250],

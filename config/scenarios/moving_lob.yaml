@@ -1,8 +1,9 @@
 # Lob while the robot drives forward, turns, and rotates its upper body towards the ball.
 name: moving_lob
+robot_description: ../robots/default.yaml   # wheels, IMU, camera and mount, ball
 seed: 22
 duration_s: 3.0
-ball: {radius_m: 0.11, color_bgr: [0, 110, 255], initial_position_m: [-3.0, -2.5, 0.11]}
+ball: {color_bgr: [0, 110, 255], initial_position_m: [-3.0, -2.5, 0.11]}
 physics: {gravity_mps2: 9.81, drag_coefficient: 0.25, restitution: 0.65, rolling_friction: 0.06}
 kicks:
   - {time_s: 0.5, position_m: [-3.0, -2.5, 0.11], speed_mps: 9.5, elevation_deg: 30.0, azimuth_deg: 160.0}
@@ -18,9 +19,5 @@ robot:
     - {time_s: 1.4, angle_deg: -20.0}
     - {time_s: 2.4, angle_deg: -5.0}
 camera:
-  intrinsics: [554.0, 554.0, 320.0, 240.0]
-  distortion: [-0.05, 0.01, 0.0, 0.0, 0.0]
-  position_in_kicker_m: [0.2, 0.0, 0.7]
-  pitch_deg: 12.0
   exposure_s: 0.004
   noise_sigma: 2.0

@@ -4,9 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <utility>
+#include <vector>
+
+#include "msl/robot_description/robot_description.hpp"
 
 namespace msl::scene {
 
@@ -294,10 +299,75 @@ Distractor read_distractor(MapReader r) {
   return d;
 }
 
+// The robot a scenario refers to: its hardware replaces the scenario's defaults, and the scenario may not
+// repeat it (one description of a robot, shared with the production nodes).
+void apply_robot_description(const robot_description::RobotDescription& d, Scenario* s) {
+  s->robot.wheel_radius_m = d.wheels.radius_m;
+  s->robot.wheel_separation_m = d.wheels.separation_m;
+  s->imu.rate_hz = d.imu.rate_hz;
+  s->imu.gyroscope_noise_density = d.imu.gyroscope_noise_density;
+  s->imu.gyroscope_random_walk = d.imu.gyroscope_random_walk;
+  s->imu.accelerometer_noise_density = d.imu.accelerometer_noise_density;
+  s->imu.accelerometer_random_walk = d.imu.accelerometer_random_walk;
+  auto& c = s->camera;
+  c.intrinsics.width_px = d.camera.width_px;
+  c.intrinsics.height_px = d.camera.height_px;
+  c.intrinsics.fx_px = d.camera.intrinsics[0];
+  c.intrinsics.fy_px = d.camera.intrinsics[1];
+  c.intrinsics.cx_px = d.camera.intrinsics[2];
+  c.intrinsics.cy_px = d.camera.intrinsics[3];
+  const auto& k = d.camera.distortion;
+  c.distortion = geometry::RadTanDistortion{k[0], k[1], k[2], k[3], k[4]};
+  c.rate_hz = d.camera.rate_hz;
+  const auto& m = d.camera.T_kicker_camera;
+  Eigen::Matrix3d rotation;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) rotation(i, j) = m[static_cast<std::size_t>(i * 4 + j)];
+  c.mount = geometry::Pose3(Eigen::Quaterniond(rotation).normalized(), Eigen::Vector3d(m[3], m[7], m[11]));
+  s->ball.radius_m = d.ball.radius_m;
+  s->physics.ball_mass_kg = d.ball.mass_kg;
+}
+
+// Keys that belong to the robot description once a scenario names one.
+void forbid_robot_keys(const YAML::Node& root, const std::string& source, const std::string& robot) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> owned = {
+      {"robot", {"wheel_radius_m", "wheel_separation_m"}},
+      {"camera",
+       {"width_px", "height_px", "rate_hz", "intrinsics", "distortion", "position_in_kicker_m", "yaw_deg",
+        "pitch_deg"}},
+      {"imu",
+       {"rate_hz", "gyroscope_noise_density", "gyroscope_random_walk", "accelerometer_noise_density",
+        "accelerometer_random_walk"}},
+      {"ball", {"radius_m"}},
+      {"physics", {"ball_mass_kg"}}};
+  for (const auto& [section, keys] : owned) {
+    const YAML::Node n = root[section];
+    if (!n || !n.IsMap()) continue;
+    for (const auto& key : keys)
+      if (n[key])
+        throw ScenarioError(source + ":" + std::to_string(n[key].Mark().line + 1) + ": key '" + section +
+                            "." + key + "': given by the robot description " + robot + " (remove it here)");
+  }
+}
+
 Scenario parse(const YAML::Node& root, const std::string& source) {
   Scenario s;
   MapReader r(root, source, "");
   r.text("name", &s.name);
+  if (r.has("robot_description")) {
+    std::string file;
+    r.text("robot_description", &file);
+    const std::filesystem::path path = std::filesystem::path(file).is_absolute()
+                                           ? std::filesystem::path(file)
+                                           : std::filesystem::path(source).parent_path() / file;
+    try {
+      apply_robot_description(robot_description::load_robot_description(path.lexically_normal().string()),
+                              &s);
+    } catch (const robot_description::DescriptionError& e) {
+      throw ScenarioError(source + ": key 'robot_description': " + e.what());
+    }
+    forbid_robot_keys(root, source, path.lexically_normal().string());
+  }
   if (r.has("seed")) {
     double seed = 1;
     r.number("seed", &seed, 0, 4e9);
@@ -339,6 +409,7 @@ Eigen::Vector3d Distractor::centre_at(double t_s) const {
 }
 
 geometry::Pose3 Scenario::kicker_camera_pose() const {
+  if (camera.mount) return *camera.mount;
   return geometry::Pose3(geometry::optical_rotation(camera.yaw_rad, camera.pitch_rad),
                          camera.position_in_kicker_m);
 }

@@ -30,23 +30,49 @@ std::string error_of(const std::string& path) {
 
 }  // namespace
 
-TEST(RobotDescription, DefaultRobotIsTheSimulatorsDefaultScenarioRobot) {
+TEST(RobotDescription, TheShippedDefaultRobotIsTheInCodeDefault) {
   const rd::RobotDescription shipped =
       rd::load_robot_description(std::string(MSL_SOURCE_DIR) + "/config/robots/default.yaml");
-  const rd::RobotDescription sim = msl::scene::robot_description(
-      msl::scene::load_scenario(std::string(MSL_SOURCE_DIR) + "/config/scenarios/moving_lob.yaml"));
-  EXPECT_EQ(shipped.name, "default");
-  EXPECT_DOUBLE_EQ(shipped.wheels.radius_m, sim.wheels.radius_m);
-  EXPECT_EQ(shipped.wheels.encoder_ticks_per_rev, sim.wheels.encoder_ticks_per_rev);
-  EXPECT_DOUBLE_EQ(shipped.imu.gyroscope_noise_density, sim.imu.gyroscope_noise_density);
-  for (int i = 0; i < 16; ++i)
-    EXPECT_NEAR(shipped.camera.T_kicker_camera[i], sim.camera.T_kicker_camera[i], 1e-9);
-  for (int i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(shipped.camera.intrinsics[i], sim.camera.intrinsics[i]);
-  EXPECT_FALSE(shipped.start);  // a robot, not a placement
-  // ... and the in-code defaults are that robot too.
   const rd::RobotDescription code;
+  EXPECT_EQ(shipped.name, "default");
+  EXPECT_DOUBLE_EQ(shipped.wheels.radius_m, code.wheels.radius_m);
+  EXPECT_EQ(shipped.wheels.encoder_ticks_per_rev, code.wheels.encoder_ticks_per_rev);
+  EXPECT_DOUBLE_EQ(shipped.imu.gyroscope_noise_density, code.imu.gyroscope_noise_density);
+  EXPECT_DOUBLE_EQ(shipped.imu.accelerometer_random_walk, code.imu.accelerometer_random_walk);
   for (int i = 0; i < 16; ++i)
-    EXPECT_NEAR(code.camera.T_kicker_camera[i], sim.camera.T_kicker_camera[i], 1e-9);
+    EXPECT_NEAR(shipped.camera.T_kicker_camera[i], code.camera.T_kicker_camera[i], 1e-11);
+  for (int i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(shipped.camera.intrinsics[i], code.camera.intrinsics[i]);
+  EXPECT_FALSE(shipped.start);  // a robot, not a placement
+}
+
+TEST(RobotDescription, ScenariosTakeTheirRobotFromItAndMayNotRepeatIt) {
+  // GIVEN keeper_lob, which names config/robots/goalkeeper.yaml
+  const std::string dir = std::string(MSL_SOURCE_DIR) + "/config";
+  const auto scenario = msl::scene::load_scenario(dir + "/scenarios/keeper_lob.yaml");
+  const rd::RobotDescription goalkeeper = rd::load_robot_description(dir + "/robots/goalkeeper.yaml");
+  // THEN the simulated robot is that description (what sim.yaml hands to the nav fuser), placed by the
+  // scenario
+  const rd::RobotDescription sim = msl::scene::robot_description(scenario);
+  for (int i = 0; i < 16; ++i)
+    EXPECT_NEAR(sim.camera.T_kicker_camera[i], goalkeeper.camera.T_kicker_camera[i], 1e-12);
+  EXPECT_DOUBLE_EQ(sim.camera.intrinsics[0], goalkeeper.camera.intrinsics[0]);
+  EXPECT_DOUBLE_EQ(sim.camera.distortion[1], goalkeeper.camera.distortion[1]);
+  EXPECT_DOUBLE_EQ(sim.wheels.separation_m, goalkeeper.wheels.separation_m);
+  EXPECT_DOUBLE_EQ(sim.ball.radius_m, goalkeeper.ball.radius_m);
+  ASSERT_TRUE(sim.start);
+  EXPECT_DOUBLE_EQ(sim.start->x_m, -10.2);
+  // ... and a scenario that repeats a robot key is refused, naming the line and the description.
+  const std::string bad =
+      write("msl_robot_repeats.yaml",
+            "name: x\nrobot_description: " + dir + "/robots/goalkeeper.yaml\ncamera:\n  pitch_deg: 15\n");
+  try {
+    msl::scene::load_scenario(bad);
+    ADD_FAILURE() << "accepted a repeated camera mount";
+  } catch (const msl::scene::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(bad + ":4: key 'camera.pitch_deg': given by the robot description"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(RobotDescription, YamlRoundTripKeepsEveryValue) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -111,6 +112,8 @@ struct CameraSpec {
   Eigen::Vector3d position_in_kicker_m{0.2, 0.0, 0.7};
   double yaw_rad = 0.0;                    ///< optical axis yaw in the kicker frame
   double pitch_rad = 0.20943951023931953;  ///< optical axis pitch up
+  /// The mount of the scenario's robot description (wins over position, yaw and pitch).
+  std::optional<geometry::Pose3> mount;
   double rate_hz = 30.0;
   double exposure_s = 0.004;  ///< shutter time; the stamp is the exposure mid-point
   int blur_samples = 16;      ///< sub-samples per pixel (space and time) for the ball and moving objects
@@ -167,9 +170,12 @@ struct Scenario {
   int frame_count() const;
 };
 
-/// Loads and validates a scenario file. Unknown keys are errors. Angles in YAML are in degrees where the key
-/// ends in _deg; kicks may give velocity_mps: [vx, vy, vz] or speed_mps + elevation_deg + azimuth_deg
-/// (azimuth about world z from +x).
+/// Loads and validates a scenario file. Unknown keys are errors. `robot_description: FILE` (relative to the
+/// scenario) names the simulated robot (config/robots form): its wheels, IMU, camera intrinsics + mount and
+/// ball replace the defaults, and the scenario may not repeat those keys; the scenario keeps what is its own
+/// (where the robot starts and drives, kicks, field, rendering and camera timing). Angles in YAML are in
+/// degrees where the key ends in _deg; kicks may give velocity_mps: [vx, vy, vz] or speed_mps + elevation_deg
+/// + azimuth_deg (azimuth about world z from +x).
 Scenario load_scenario(const std::string& path);
 /// Same, from YAML text; `source` names it in errors.
 Scenario load_scenario_string(const std::string& yaml, const std::string& source);
