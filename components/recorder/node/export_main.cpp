@@ -21,8 +21,13 @@ namespace {
 int usage(const char* argv0) {
   std::cerr
       << "usage: " << argv0
-      << " FILE.mcap [--list] [--topic TOPIC --csv OUT.csv]... [--dataset DIR [--nav-config FILE]"
+      << " FILE.mcap [--list] [--topic TOPIC --csv OUT.csv]... [--dataset DIR [--robot FILE] [--nav-config "
+         "FILE]"
          " [--data-only] [--image-topic T] [--imu-topic T] [--joints-topic T] [--camera-info-topic T]]\n"
+         "  --robot       the recorded robot's description (config/robots/*.yaml): wheel geometry, encoder "
+         "ticks,\n"
+         "                gyro noise that no topic carries (default: the nav fuser config's robot, else its "
+         "keys)\n"
          "  --nav-config  nav fuser YAML with the wheel geometry, encoder ticks and gyro noise (default "
       << MSL_CONFIG_DIR << "/nav_fuser.yaml)\n";
   return 2;
@@ -36,6 +41,7 @@ int main(int argc, char** argv) {
   bool list = false;
   std::string topic;
   std::string nav_config = msl::install::config_dir(MSL_CONFIG_DIR) + "/nav_fuser.yaml";
+  std::string robot;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
@@ -60,6 +66,8 @@ int main(int argc, char** argv) {
       options.camera_info_topic = value();
     } else if (a == "--nav-config") {
       nav_config = value();
+    } else if (a == "--robot") {
+      robot = value();
     } else if (a == "--data-only") {
       options.data_only = true;
     } else {
@@ -92,7 +100,7 @@ int main(int argc, char** argv) {
   options.source_name = file;
   if (!options.dataset_dir.empty() && !options.data_only) {
     try {
-      options.sensors = msl::recorder::load_sensor_config(nav_config);
+      options.sensors = msl::recorder::load_sensor_config(nav_config, robot);
     } catch (const std::exception& e) {
       std::cerr << "msl-export: --nav-config: " << e.what() << "\n";
       return 2;

@@ -527,7 +527,7 @@ ExportResult export_recording(McapReader& reader, const ExportOptions& o) {
   return result;
 }
 
-SensorConfig load_sensor_config(const std::string& path) {
+SensorConfig load_sensor_config(const std::string& path, const std::string& robot) {
   nav_fuser::NavFuserNodeParams p;
   params::ParameterSet set("nav_fuser");
   nav_fuser::declare_parameters(set, &p);
@@ -536,6 +536,7 @@ SensorConfig load_sensor_config(const std::string& path) {
   } catch (const params::ParameterError& e) {
     throw std::runtime_error(e.what());
   }
+  if (!robot.empty()) p.robot = robot;
   try {
     nav_fuser::finalize(&p);
   } catch (const std::exception& e) {

@@ -28,9 +28,10 @@ struct SensorConfig {
   std::string source = "built-in defaults";  ///< where these values came from (written into the YAML files)
 };
 
-/// The nav fuser's own loader on `path` (every key optional, defaults as msl_nav_fuser's); a non-empty
-/// scenario_path in it is applied as msl_nav_fuser applies it. Throws std::runtime_error naming file and key.
-SensorConfig load_sensor_config(const std::string& nav_config_path);
+/// The nav fuser's own loader on `path` (every key optional, defaults as msl_nav_fuser's); its `robot`, or
+/// `robot` when given (a robot description or dataset folder, as msl_nav_fuser's --set robot=), is applied as
+/// msl_nav_fuser applies it. Throws std::runtime_error naming file and key.
+SensorConfig load_sensor_config(const std::string& nav_config_path, const std::string& robot = "");
 
 struct ExportOptions {
   std::vector<std::pair<std::string, std::string>> csv;  ///< (topic, CSV path); topic of BallTrackArray

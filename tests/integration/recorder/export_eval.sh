@@ -2,8 +2,9 @@
 # A recording becomes a dataset msl-eval runs on. The sim deployment (keeper_lob) runs live while a second
 # msl_recorder records what a robot recording holds (camera images and camera_info, /tf, /odom, IMU, joints)
 # plus the simulator's ground truth; msl-export --dataset turns that file into a dataset folder (sensor.yaml
-# files and robot.yaml from the recorded topics and config/nav_fuser.yaml); msl-eval on it finds the ball's
-# track, and its landing error at the last frame is within 5 cm of the live run's (msl_sim_report's table).
+# files and robot.yaml from the recorded topics and the robot description sim.yaml wrote, --robot); msl-eval on
+# it finds the ball's track, and its landing error at the last frame is within 5 cm of the live run's
+# (msl_sim_report's table).
 # usage: export_eval.sh BIN SOURCE_DIR DOMAIN
 source "$(dirname "$0")/common.sh"
 bin=$1 src=$2 domain=$3
@@ -16,7 +17,8 @@ topics='topics=[/camera/image_raw, /camera/camera_info, /tf, /odom, /robot/imu, 
 rec_pid=$!
 wait_for_line "$work/rec.err" "recording to" 10 || fail "recorder did not start: $(cat "$work/rec.err")"
 timeout 150 "$bin/msl-launch" "$src/config/deployments/sim.yaml" --set SCENARIO=keeper_lob \
-  --set domain_id="$domain" --set RECORDING="$work/launch.mcap" --no-color >"$work/live.log" 2>&1 ||
+  --set domain_id="$domain" --set RECORDING="$work/launch.mcap" --set ROBOT_FILE="$work/robot.yaml" --no-color \
+  >"$work/live.log" 2>&1 ||
   { tail -30 "$work/live.log"; fail "live run failed"; }
 sleep 0.5
 kill -INT "$rec_pid"
@@ -28,7 +30,8 @@ grep '^recorder:' "$work/rec.out"
 live=$(flight_row "$work/live.log")
 [ -n "$live" ] || { tail -30 "$work/live.log"; fail "no sim_report table in the live run"; }
 
-"$bin/msl-export" "$work/robot.mcap" --dataset "$work/ds" >"$work/export.out" 2>&1 ||
+# The robot that was recorded: what no topic carries (wheels, encoders, gyro noise) from its description.
+"$bin/msl-export" "$work/robot.mcap" --dataset "$work/ds" --robot "$work/robot.yaml" >"$work/export.out" 2>&1 ||
   { cat "$work/export.out"; fail "msl-export --dataset failed"; }
 cat "$work/export.out"
 for f in cam0/data.csv cam0/sensor.yaml imu0/data.csv imu0/sensor.yaml joints0/data.csv joints0/sensor.yaml \
