@@ -28,7 +28,9 @@ trap 'exit 130' INT TERM
 scenario=$WORK/keeper_lob_twice.yaml
 kick='  - {time_s: 0.3, position_m: [-3.5, 0.6, 0.11], speed_mps: 9.2, elevation_deg: 38.0, azimuth_deg: 177.0}'
 grep -qxF -- "$kick" "$cfg/scenarios/keeper_lob.yaml" || fail "keeper_lob.yaml's kick changed; update $0"
+# (its robot description stays the shipped one: the copy lives elsewhere, so the path becomes absolute)
 sed -e 's/^name: keeper_lob$/name: keeper_lob_twice/' -e 's/^duration_s: .*/duration_s: 7.0/' \
+  -e "s|^robot_description: \.\./robots/|robot_description: $cfg/robots/|" \
   "$cfg/scenarios/keeper_lob.yaml" | awk -v k="$kick" '{print} $0 == k {sub(/time_s: 0.3,/, "time_s: 4.5,", k); print k}' \
   >"$scenario"
 [ "$(grep -c 'time_s: ' "$scenario")" -eq 2 ] || fail "could not write the two-kick scenario"
