@@ -28,6 +28,7 @@ struct FeedParams {
   int max_frames_to_track = 12;
   double max_landing_error_m = 0.15;
   double match_timeout_s = 10.0;
+  int subscribers = 1;  // readers each published topic needs before the lob starts (estimator, recorder, ...)
 };
 
 geometry_msgs::msg::TransformStamped transform(const std::string& parent, const std::string& child,
@@ -57,6 +58,8 @@ int main(int argc, char** argv) {
                  "frames from first detection to a confirmed track");
   params.declare("max_landing_error_m", &p.max_landing_error_m, "landing error of the last prediction [m]");
   params.declare("match_timeout_s", &p.match_timeout_s, "wait for the estimator to match [s]");
+  params.declare("subscribers", &p.subscribers, "matched readers per topic to wait for before the lob")
+      .range(1, 16);
   msl::runtime::NodeOptions options;
   if (auto code = msl::runtime::load_parameters(argc, argv, params, &options)) return *code;
   msl::runtime::Node node(options);
@@ -89,7 +92,8 @@ int main(int argc, char** argv) {
       });
 
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(p.match_timeout_s);
-  while (node.ok() && (tf_pub->matched() < 1 || cand_pub->matched() < 1 || info_pub->matched() < 1)) {
+  const int n = p.subscribers;
+  while (node.ok() && (tf_pub->matched() < n || cand_pub->matched() < n || info_pub->matched() < n)) {
     if (std::chrono::steady_clock::now() > deadline) {
       std::fprintf(stderr, "estimator_feed: the estimator did not match within %.0f s\n", p.match_timeout_s);
       return 1;

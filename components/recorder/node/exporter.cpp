@@ -28,6 +28,7 @@
 #include "msl/common/params.hpp"
 #include "msl/dataset/dataset.hpp"
 #include "msl/dataset/track_csv.hpp"
+#include "msl/robot_description/robot_description.hpp"
 #include "nav_fuser_params.hpp"
 
 namespace msl::recorder {
@@ -86,12 +87,6 @@ std::string rate_text(double hz) {
   return std::fabs(hz - r) <= 1e-3 * r ? num(r) : num(hz);
 }
 
-std::string exact(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
-}
-
 // Row-major 4x4 of a ROS transform (parent <- child).
 std::array<double, 16> matrix_of(const geometry_msgs::msg::Transform& t) {
   const double w = t.rotation().w(), x = t.rotation().x(), y = t.rotation().y(), z = t.rotation().z();
@@ -117,18 +112,6 @@ std::array<double, 16> matrix_of(const geometry_msgs::msg::Transform& t) {
 
 double yaw_of(const geometry_msgs::msg::Quaternion& q) {
   return std::atan2(2 * (q.w() * q.z() + q.x() * q.y()), 1 - 2 * (q.y() * q.y() + q.z() * q.z()));
-}
-
-std::string matrix_yaml(const std::array<double, 16>& m) {
-  std::string s = "T_BS:\n  cols: 4\n  rows: 4\n  data: [";
-  for (std::size_t i = 0; i < 16; ++i) s += (i ? ", " : "") + exact(m[i]);
-  return s + "]\n";
-}
-
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out.flush()) throw std::runtime_error("cannot write " + path.string());
 }
 
 // Removes the staging folder unless the export completed.
@@ -413,16 +396,22 @@ ExportResult export_recording(McapReader& reader, const ExportOptions& o) {
                                o.dataset_dir + " (--data-only exports the data files alone)");
     }
 
-    const std::string from = "# written by msl-export from " + o.source_name + "\n";
+    // The recorded robot as a robot description, written by the one dataset writer, with where each value
+    // came from as comments.
+    robot_description::RobotDescription robot;
+    robot_description::DatasetFileNotes notes;
+    const std::string from = "written by msl-export from " + o.source_name;
+    robot.name.clear();  // no scenario name for a recording
     // cam0/sensor.yaml
     const auto& K = camera_info->k();
     const double cam_rate = rate_from_stamps(image_stamps);
-    std::vector<double> d(D.begin(), D.end());
-    d.resize(std::max<std::size_t>(4, std::min<std::size_t>(d.size(), 5)), 0.0);
-    if (d.size() == 5 && d[4] == 0.0) d.resize(4);
-    std::string dist;
-    for (std::size_t i = 0; i < d.size(); ++i) dist += (i ? ", " : "") + exact(d[i]);
-    const auto T = matrix_of(mount->second.transform());
+    robot.camera.width_px = static_cast<int>(camera_info->width());
+    robot.camera.height_px = static_cast<int>(camera_info->height());
+    robot.camera.rate_hz = std::stod(rate_text(cam_rate));
+    robot.camera.intrinsics = {K[0], K[4], K[2], K[5]};
+    robot.camera.distortion.fill(0.0);
+    for (std::size_t i = 0; i < std::min<std::size_t>(D.size(), 5); ++i) robot.camera.distortion[i] = D[i];
+    robot.camera.T_kicker_camera = matrix_of(mount->second.transform());
     const std::string info_src = "first sensor_msgs/msg/CameraInfo on " + o.camera_info_topic + " (frame " +
                                  info_frame + ", stamp " + std::to_string(ns(camera_info->header().stamp())) +
                                  ")";
@@ -430,15 +419,8 @@ ExportResult export_recording(McapReader& reader, const ExportOptions& o) {
         "median interval of the " + std::to_string(image_stamps.size()) + " image stamps on " + o.image_topic;
     const std::string mount_src = "first " + o.tf_topic + " transform " + sc.kicker + " -> " + camera_frame +
                                   " (camera frame -> kicker frame)" + frame_note;
-    write_text(dir / "cam0" / "sensor.yaml",
-               "%YAML:1.0\n" + from + "# intrinsics, distortion, resolution: " + info_src +
-                   "\n# rate_hz: " + rate_src + "\n# T_BS: " + mount_src +
-                   "\nsensor_type: camera\nrate_hz: " + rate_text(cam_rate) + "\nresolution: [" +
-                   std::to_string(camera_info->width()) + ", " + std::to_string(camera_info->height()) +
-                   "]\ncamera_model: pinhole\nintrinsics: [" + exact(K[0]) + ", " + exact(K[4]) + ", " +
-                   exact(K[2]) + ", " + exact(K[5]) +
-                   "]\ndistortion_model: radial-tangential\ndistortion_coefficients: [" + dist + "]\n" +
-                   matrix_yaml(T));
+    notes.cam0 = {from, "intrinsics, distortion, resolution: " + info_src, "rate_hz: " + rate_src,
+                  "T_BS: " + mount_src};
     result.provenance.push_back("cam0/sensor.yaml intrinsics, distortion, resolution: " + info_src);
     result.provenance.push_back("cam0/sensor.yaml rate_hz " + rate_text(cam_rate) + ": " + rate_src);
     result.provenance.push_back("cam0/sensor.yaml T_BS: " + mount_src);
@@ -447,31 +429,31 @@ ExportResult export_recording(McapReader& reader, const ExportOptions& o) {
     const double imu_rate = rate_from_stamps(imu_stamps);
     const std::string imu_frame = imu_msg.header().frame_id();
     auto imu_mount = transforms.find({sc.base, imu_frame});
-    std::array<double, 16> I{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
     const std::string imu_mount_src =
         imu_frame == sc.base ? "identity (the Imu frame is " + sc.base + ")"
         : imu_mount != transforms.end()
             ? o.tf_topic + " transform " + sc.base + " -> " + imu_frame
             : "identity (no " + o.tf_topic + " transform " + sc.base + " -> " + imu_frame +
                   " recorded; the nav fuser assumes the IMU axes are base_link's)";
-    std::string accel;
+    if (imu_frame != sc.base && imu_mount != transforms.end())
+      notes.T_base_imu = matrix_of(imu_mount->second.transform());
+    robot.imu.rate_hz = std::stod(rate_text(imu_rate));
+    robot.imu.gyroscope_noise_density = sc.gyro_noise_density;
+    robot.imu.gyroscope_random_walk = sc.gyro_random_walk;
     std::string accel_src;
     if (accel_variance > 0 && imu_rate > 0) {
-      accel = "accelerometer_noise_density: " + num(std::sqrt(accel_variance / imu_rate)) + "\n";
+      robot.imu.accelerometer_noise_density = std::sqrt(accel_variance / imu_rate);
       accel_src =
           "accelerometer_noise_density: sqrt(linear_acceleration_covariance[0] / rate) of the recorded Imu";
     } else {
+      notes.accelerometer_noise_known = false;
       accel_src = "accelerometer noise: not on any topic nor in the nav fuser config, left out";
     }
-    write_text(dir / "imu0" / "sensor.yaml",
-               "%YAML:1.0\n" + from + "# rate_hz: median interval of the " +
-                   std::to_string(imu_stamps.size()) + " Imu stamps on " + o.imu_topic +
-                   "\n# gyroscope noise: " + sc.source + "\n# " + accel_src +
-                   "\n# accelerometer_random_walk: not known, left out\n# T_BS: " + imu_mount_src +
-                   "\nsensor_type: imu\nrate_hz: " + rate_text(imu_rate) +
-                   "\ngyroscope_noise_density: " + num(sc.gyro_noise_density) +
-                   "\ngyroscope_random_walk: " + num(sc.gyro_random_walk) + "\n" + accel +
-                   matrix_yaml(imu_mount != transforms.end() ? matrix_of(imu_mount->second.transform()) : I));
+    notes.accelerometer_random_walk_known = false;
+    notes.imu0 = {from, "rate_hz: median interval of the " + std::to_string(imu_stamps.size()) + " Imu stamps on " +
+                            o.imu_topic,
+                  "gyroscope noise: " + sc.source, accel_src, "accelerometer_random_walk: not known, left out",
+                  "T_BS: " + imu_mount_src};
     result.provenance.push_back("imu0/sensor.yaml rate_hz " + rate_text(imu_rate) + ": Imu stamps on " +
                                 o.imu_topic);
     result.provenance.push_back("imu0/sensor.yaml gyroscope_noise_density " + num(sc.gyro_noise_density) +
@@ -481,13 +463,13 @@ ExportResult export_recording(McapReader& reader, const ExportOptions& o) {
 
     // joints0/sensor.yaml
     const double joint_rate = rate_from_stamps(joint_stamps);
-    write_text(dir / "joints0" / "sensor.yaml",
-               "%YAML:1.0\n" + from + "# wheel_radius, wheel_separation, encoder_ticks_per_rev: " +
-                   sc.source + "\n# rate_hz: median interval of the " + std::to_string(joint_stamps.size()) +
-                   " JointState stamps on " + o.joints_topic + "\nsensor_type: joints\nwheel_radius: " +
-                   num(sc.wheel_radius_m) + "\nwheel_separation: " + num(sc.wheel_separation_m) +
-                   "\nencoder_ticks_per_rev: " + std::to_string(sc.encoder_ticks_per_rev) +
-                   "\nrate_hz: " + rate_text(joint_rate) + "\n");
+    robot.wheels.radius_m = sc.wheel_radius_m;
+    robot.wheels.separation_m = sc.wheel_separation_m;
+    robot.wheels.encoder_ticks_per_rev = sc.encoder_ticks_per_rev;
+    notes.joints_rate_hz = std::stod(rate_text(joint_rate));
+    notes.joints0 = {from, "wheel_radius, wheel_separation, encoder_ticks_per_rev: " + sc.source,
+                     "rate_hz: median interval of the " + std::to_string(joint_stamps.size()) +
+                         " JointState stamps on " + o.joints_topic};
     result.provenance.push_back("joints0/sensor.yaml wheel_radius " + num(sc.wheel_radius_m) +
                                 ", wheel_separation " + num(sc.wheel_separation_m) +
                                 ", encoder_ticks_per_rev " + std::to_string(sc.encoder_ticks_per_rev) + ": " +
@@ -512,10 +494,15 @@ ExportResult export_recording(McapReader& reader, const ExportOptions& o) {
       pose_src =
           "first " + o.odom_topic + " (stamp " + std::to_string(ns(first_odom->header().stamp())) + ")";
     }
-    write_text(dir / "robot.yaml", "%YAML:1.0\n" + from + "# initial pose: " + pose_src + "\nx: " + exact(x) +
-                                       "\ny: " + exact(y) + "\ntheta: " + exact(theta) + "\n");
+    robot.start = robot_description::StartPose{x, y, theta};
+    notes.robot = {from, "initial pose: " + pose_src};
     result.provenance.push_back("robot.yaml x " + num(x) + ", y " + num(y) + ", theta " + num(theta) + ": " +
                                 pose_src);
+    try {
+      robot_description::write_dataset_description(robot, dir.string(), notes);
+    } catch (const robot_description::DescriptionError& e) {
+      throw std::runtime_error(e.what());
+    }
   }
 
   std::error_code ec;

@@ -133,14 +133,14 @@ void get_array(const YAML::Node& y, const char* key, const fs::path& file, std::
 std::ofstream open_out(const fs::path& p) {
   std::ofstream out(p);
   if (!out) throw DescriptionError("cannot write " + p.string());
-  out << std::setprecision(12);
+  out << std::setprecision(15);
   return out;
 }
 
 template <class C>
 std::string list(const C& values) {
   std::ostringstream s;
-  s << std::setprecision(12) << "[";
+  s << std::setprecision(15) << "[";
   for (std::size_t i = 0; i < values.size(); ++i) s << (i ? ", " : "") << values[i];
   s << "]";
   return s.str();
@@ -164,7 +164,7 @@ RobotDescription load_robot_description(const std::string& path) {
 
 std::string to_yaml(const RobotDescription& r) {
   std::ostringstream s;
-  s << std::setprecision(12) << "name: " << r.name << "\n"
+  s << std::setprecision(15) << "name: " << r.name << "\n"
     << "wheels: {radius_m: " << r.wheels.radius_m << ", separation_m: " << r.wheels.separation_m
     << ", encoder_ticks_per_rev: " << r.wheels.encoder_ticks_per_rev << "}\n"
     << "imu: {rate_hz: " << r.imu.rate_hz << ", gyroscope_noise_density: " << r.imu.gyroscope_noise_density
@@ -258,41 +258,52 @@ RobotDescription read_dataset_description(const std::string& root) {
   return r;
 }
 
-void write_dataset_description(const RobotDescription& r, const std::string& root,
-                               const std::string& comment) {
+void write_dataset_description(const RobotDescription& r, const std::string& root, const DatasetFileNotes& n) {
   const fs::path dir(root);
   std::error_code ec;
   for (const char* sub : {"cam0", "joints0", "imu0"}) fs::create_directories(dir / sub, ec);
-  const std::string header = comment.empty() ? "" : "comment: \"" + comment + "\"\n";
+  const auto head = [&n](std::ostream& y, const std::vector<std::string>& lines) {
+    y << "%YAML:1.0\n";
+    for (const auto& l : lines) y << "# " << l << "\n";
+  };
+  const std::string comment = n.comment.empty() ? "" : "comment: \"" + n.comment + "\"\n";
   {
     auto y = open_out(dir / "cam0/sensor.yaml");
     const auto& c = r.camera;
-    y << "%YAML:1.0\nsensor_type: camera\n"
-      << header << "rate_hz: " << c.rate_hz << "\nresolution: [" << c.width_px << ", " << c.height_px
+    std::vector<double> d(c.distortion.begin(), c.distortion.end());
+    if (d[4] == 0.0) d.resize(4);
+    head(y, n.cam0);
+    y << "sensor_type: camera\n"
+      << comment << "rate_hz: " << c.rate_hz << "\nresolution: [" << c.width_px << ", " << c.height_px
       << "]\ncamera_model: pinhole\nintrinsics: " << list(c.intrinsics)
-      << "\ndistortion_model: radial-tangential\ndistortion_coefficients: " << list(c.distortion)
+      << "\ndistortion_model: radial-tangential\ndistortion_coefficients: " << list(d)
       << "\nT_BS:\n  cols: 4\n  rows: 4\n  data: " << list(c.T_kicker_camera) << "\n";
   }
   {
     auto y = open_out(dir / "joints0/sensor.yaml");
-    y << "%YAML:1.0\nsensor_type: joints\n"
-      << header << "wheel_radius: " << r.wheels.radius_m << "\nwheel_separation: " << r.wheels.separation_m
+    head(y, n.joints0);
+    y << "sensor_type: joints\n"
+      << comment << "wheel_radius: " << r.wheels.radius_m << "\nwheel_separation: " << r.wheels.separation_m
       << "\nencoder_ticks_per_rev: " << r.wheels.encoder_ticks_per_rev << "\n";
+    if (n.joints_rate_hz) y << "rate_hz: " << *n.joints_rate_hz << "\n";
   }
   {
     auto y = open_out(dir / "imu0/sensor.yaml");
-    y << "%YAML:1.0\nsensor_type: imu\n"
-      << header << "rate_hz: " << r.imu.rate_hz
-      << "\ngyroscope_noise_density: " << r.imu.gyroscope_noise_density
-      << "\ngyroscope_random_walk: " << r.imu.gyroscope_random_walk
-      << "\naccelerometer_noise_density: " << r.imu.accelerometer_noise_density
-      << "\naccelerometer_random_walk: " << r.imu.accelerometer_random_walk
-      << "\nT_BS:\n  cols: 4\n  rows: 4\n  data: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n";
+    head(y, n.imu0);
+    y << "sensor_type: imu\n"
+      << comment << "rate_hz: " << r.imu.rate_hz << "\ngyroscope_noise_density: " << r.imu.gyroscope_noise_density
+      << "\ngyroscope_random_walk: " << r.imu.gyroscope_random_walk << "\n";
+    if (n.accelerometer_noise_known)
+      y << "accelerometer_noise_density: " << r.imu.accelerometer_noise_density << "\n";
+    if (n.accelerometer_random_walk_known)
+      y << "accelerometer_random_walk: " << r.imu.accelerometer_random_walk << "\n";
+    y << "T_BS:\n  cols: 4\n  rows: 4\n  data: " << list(n.T_base_imu) << "\n";
   }
   if (r.start) {
     auto y = open_out(dir / "robot.yaml");
-    y << "%YAML:1.0\nx: " << r.start->x_m << "\ny: " << r.start->y_m << "\ntheta: " << r.start->theta_rad
-      << "\nscenario: " << r.name << "\n";
+    head(y, n.robot);
+    y << "x: " << r.start->x_m << "\ny: " << r.start->y_m << "\ntheta: " << r.start->theta_rad << "\n";
+    if (!r.name.empty()) y << "scenario: " << r.name << "\n";
   }
 }
 

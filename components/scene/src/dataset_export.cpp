@@ -93,8 +93,10 @@ ExportSummary export_dataset(const SceneSimulator& sim, const std::string& out_d
   summary.imu_samples = summary.joint_samples = samples;
   // The sensor files: the scenario's robot, its joint angles written exactly (no encoder ticks).
   try {
-    robot_description::write_dataset_description(robot_description(sc, 0), root.string(),
-                                                 "synthetic scenario " + sc.name);
+    robot_description::DatasetFileNotes notes;
+    notes.comment = "synthetic scenario " + sc.name;
+    notes.joints_rate_hz = sc.imu.rate_hz;  // joints are sampled with the IMU
+    robot_description::write_dataset_description(robot_description(sc, 0), root.string(), notes);
   } catch (const robot_description::DescriptionError& e) {
     throw std::runtime_error(e.what());
   }

@@ -11,3 +11,6 @@ set(cam_bin $<TARGET_FILE_DIR:msl_camera_driver>)
 add_test(NAME integration.camera_video_source
          COMMAND ${cam_here}/video_source.sh ${cam_bin} 80 ${CMAKE_SOURCE_DIR}/config)
 set_tests_properties(integration.camera_video_source PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+# Pacing at the source's rate (10 and 60 fps synthetic cameras): wall-clock arrival intervals, real time.
+add_test(NAME integration.camera_pacing COMMAND ${cam_here}/camera_pacing.sh ${cam_bin} ${CMAKE_SOURCE_DIR}/config 81)
+set_tests_properties(integration.camera_pacing PROPERTIES TIMEOUT 90 RUN_SERIAL TRUE LABELS realtime)

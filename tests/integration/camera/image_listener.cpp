@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   params.declare("expect", &expect, "stop after this many images; 0 = on idle or timeout").range(0, 1e9);
   params.declare("timeout_s", &timeout_s, "stop after [s] in any case").range(0.1, 3600);
   params.declare("idle_timeout_s", &idle_timeout_s, "stop [s] after the last image").range(0.05, 600);
+  bool print_arrival = false;
+  params.declare("print_arrival", &print_arrival, "also print 'arrival <stamp> <wall clock ns>' per image");
   params.declare("diagnostics_name", &diag_name,
                  "print status changes of /diagnostics names containing this");
   msl::runtime::NodeOptions options;
@@ -40,6 +42,9 @@ int main(int argc, char** argv) {
                     static_cast<long long>(msl::runtime::from_ros_time(m.header().stamp())), m.width(),
                     m.height(), m.encoding().c_str(), m.step(), m.data().size(),
                     m.header().frame_id().c_str(), h);
+        if (print_arrival)
+          std::printf("arrival %lld %lld\n", static_cast<long long>(msl::runtime::from_ros_time(m.header().stamp())),
+                      static_cast<long long>(msl::runtime::Node::now()));
         std::fflush(stdout);
         ++received;
         last = std::chrono::steady_clock::now();

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Invalid deployments are refused before anything starts (exit 2), each error with file:line and key; the shipped
-# deployments validate (demo and example fully; the others only lack executables/configs not built yet).
+# Invalid deployments are refused before anything starts (exit 2), each error with file:line and key (the nodes'
+# own parameter checks included); every shipped deployment validates.
 # usage: validation.sh MSL_LAUNCH DOMAIN DEPLOYMENTS_DIR
 source "$(dirname "$0")/common.sh"
 launch=$1 domain=$2 deployments=$3

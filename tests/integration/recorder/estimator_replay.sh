@@ -19,14 +19,13 @@ stop() { # pid: SIGINT and wait
   --set 'topics=[/ball/candidates, /tf, /camera/camera_info, /ball/tracks]' >"$work/rec.out" 2>"$work/rec.err" &
 rec_pid=$!
 wait_for_line "$work/rec.err" "recording to" 10 || fail "recorder did not start"
-"$bin/msl_estimator_feed" --set node.domain_id="$domain" >"$work/feed.out" 2>&1 &
-feed_pid=$!
-# The feed waits for the estimator; start it once the recorder subscribed to the feed's topics.
-for t in /ball/candidates /tf /camera/camera_info; do
-  wait_for_line "$work/rec.err" "recording $t " 10 || fail "recorder did not subscribe to $t"
-done
+# The estimator first, and the recorder on its /ball/tracks before anything flies (under load its discovery
+# can take longer than a lob); then the feed, which waits until both read each of its topics.
 "$bin/msl_trajectory_estimator" --config "$config" --set node.domain_id="$domain" >"$work/est.out" 2>"$work/est.err" &
 est_pid=$!
+wait_for_line "$work/rec.err" "recording /ball/tracks " 30 || fail "recorder did not subscribe to /ball/tracks"
+"$bin/msl_estimator_feed" --set node.domain_id="$domain" --set subscribers=2 >"$work/feed.out" 2>&1 &
+feed_pid=$!
 wait "$feed_pid" || fail "live run failed: $(cat "$work/feed.out")"
 feed_pid=
 sleep 0.5

@@ -124,8 +124,20 @@ TEST(RobotDescription, DatasetWriteThenReadIsTheSameRobot) {
   r.start = rd::StartPose{-9.0, 1.0, 0.5};
   const fs::path dir = fs::temp_directory_path() / "msl_robot_dataset";
   fs::remove_all(dir);
-  rd::write_dataset_description(r, dir.string(), "test");
+  rd::DatasetFileNotes notes;
+  notes.cam0 = {"where the intrinsics came from"};
+  notes.accelerometer_random_walk_known = false;
+  rd::write_dataset_description(r, dir.string(), notes);
   const rd::RobotDescription back = rd::read_dataset_description(dir.string());
+  const rd::DatasetSensors sensors = rd::read_dataset_sensors(dir.string());
+  EXPECT_FALSE(sensors.accelerometer_random_walk);  // left out, not written as a default
+  EXPECT_TRUE(sensors.accelerometer_noise_density);
+  std::ifstream cam(dir / "cam0/sensor.yaml");
+  std::string first, second;
+  std::getline(cam, first);
+  std::getline(cam, second);
+  EXPECT_EQ(first, "%YAML:1.0");
+  EXPECT_EQ(second, "# where the intrinsics came from");
   EXPECT_DOUBLE_EQ(back.wheels.radius_m, 0.07);
   EXPECT_DOUBLE_EQ(back.imu.gyroscope_noise_density, 3e-4);
   EXPECT_DOUBLE_EQ(back.camera.intrinsics[1], 601);

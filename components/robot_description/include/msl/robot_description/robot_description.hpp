@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace msl::robot_description {
 
@@ -100,8 +101,19 @@ DatasetSensors read_dataset_sensors(const std::string& root);
 Camera read_camera_sensor_yaml(const std::string& path, bool* has_mount = nullptr);
 /// The robot of a DATASET.md folder: its sensor files over the default robot. Throws DescriptionError.
 RobotDescription read_dataset_description(const std::string& root);
-/// Writes cam0/, joints0/, imu0/sensor.yaml and, with a start pose, robot.yaml (`comment` in each header).
+/// What a writer knows beyond the description: where values came from, and what it does not know.
+struct DatasetFileNotes {
+  std::string comment;  ///< `comment:` of each sensor file ("" = none)
+  /// Lines written as '# ...' at the top of each file (e.g. where a value came from).
+  std::vector<std::string> cam0, imu0, joints0, robot;
+  bool accelerometer_noise_known = true;        ///< false: accelerometer_noise_density left out
+  bool accelerometer_random_walk_known = true;  ///< false: accelerometer_random_walk left out
+  std::array<double, 16> T_base_imu{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};  ///< imu0 T_BS
+  std::optional<double> joints_rate_hz;        ///< joints0 rate_hz
+};
+/// Writes cam0/, joints0/, imu0/sensor.yaml and, with a start pose, robot.yaml (the scene export and msl-export
+/// both write through here). Distortion: 4 coefficients when k3 is 0 (EuRoC radial-tangential), else 5.
 void write_dataset_description(const RobotDescription& robot, const std::string& root,
-                               const std::string& comment = "");
+                               const DatasetFileNotes& notes = {});
 
 }  // namespace msl::robot_description

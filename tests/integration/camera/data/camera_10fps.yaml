@@ -1,0 +1,6 @@
+# camera_pacing.sh: a 10 fps camera (the default robot otherwise), a still robot, no kick.
+name: camera_10fps
+seed: 5
+duration_s: 3.0
+camera: {rate_hz: 10, exposure_s: 0.004}
+robot: {initial_pose: {x_m: -9.0, y_m: 0.0, theta_deg: 0.0}}
