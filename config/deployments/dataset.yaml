@@ -22,7 +22,7 @@ processes:
       dataset_path: "${DATASET:?give the dataset folder: --set DATASET=/path/to/folder}"
       time_zero_ns: ${LAUNCH_TIME_NS}
       time_zero_delay_s: ${START_MARGIN_S}
-    required: true
+    # Not required: its data may end a moment before the last image, and the images end the run.
 
   - name: camera_driver
     executable: msl_camera_driver

@@ -47,6 +47,13 @@ dds::DomainParticipantQos participant_qos(const NodeOptions& o, const std::strin
   const std::string enclave = "enclave=/;";
   qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
   if (o.transport == "profile") return qos;  // FASTRTPS_DEFAULT_PROFILES_FILE decides
+  // A participant that joins while the others are busy (a deployment starting, a respawn) can miss the
+  // initial announcement burst and then waits for the next periodic one: 3 s by default, long enough to lose
+  // the start of a flight. Announce for longer at start and every second after.
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.initial_announcements.count = 10;
+  discovery.initial_announcements.period = eprosima::fastrtps::Duration_t(0, 200'000'000);
+  discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(1, 0);
 
   auto& transport = qos.transport();
   transport.use_builtin_transports = false;
