@@ -135,7 +135,10 @@ check ge "${published:-0}" 1 -- "camera published nothing"
 check ge "$((${ref_images:-0} * 100))" "$((${published:-1} * 99))" -- "reference recorder has ${ref_images:-0} of ${published:-?} images: no reference"
 check ge "${ref_joints:-0}" "${joints_pub:-1}" -- "reference recorder has ${ref_joints:-0} of ${joints_pub:-?} joint states"
 check ge "${img_ref:-0}" 1 -- "no image before the cut"
-check test "${img_missing:-1}" = 0 -- "cut recorder lost ${img_missing:-?} of ${img_ref:-?} images sent before the cut"
+missing_at=$(comm -13 "$WORK/cam0.rec.before" "$WORK/cam0.ref.before" |
+  awk -v c="$cut_from_ns" '{printf "%s%.0f", (NR > 1 ? " " : ""), ($1 - c) / 1e6}')
+check test "${img_missing:-1}" = 0 -- "cut recorder lost ${img_missing:-?} of ${img_ref:-?} images sent before the cut" \
+  "(at ${missing_at:-?} ms from the cut)"
 check ge "$((${published:-0} - ${ref_images:-0}))" "${img_extra:-1}" -- "cut recorder has ${img_extra:-?} images before the cut that the reference lacks, more than it lost"
 check test "${jnt_missing:-1}" = 0 -a "${jnt_extra:-1}" = 0 -a "${jnt_ref:-0}" != 0 -- "cut recorder lost ${jnt_missing:-?} of ${jnt_ref:-?} joint states sent before the cut"
 check test "${imu_missing:-1}" = 0 -a "${imu_extra:-1}" = 0 -a "${imu_ref:-0}" != 0 -- "cut recorder lost ${imu_missing:-?} of ${imu_ref:-?} imu samples sent before the cut"

@@ -163,6 +163,12 @@ int main(int argc, char** argv) {
 
   const msl::TimeNs time_zero = (p.time_zero_ns > 0 ? p.time_zero_ns : msl::runtime::Node::now()) +
                                 msl::from_seconds(p.time_zero_delay_s);
+  // The participant and its writers first: discovery runs while the synthetic source prerenders (seconds on a
+  // loaded machine), so subscribers have matched by the first frame.
+  msl::runtime::Node node(options);
+  const auto on_signal = signals.on_signal([&node](int) { node.request_shutdown(); });
+  auto image_pub = node.create_publisher<sensor_msgs::msg::ImagePubSubType>(msl::topics::kImageRaw);
+  auto info_pub = node.create_publisher<sensor_msgs::msg::CameraInfoPubSubType>(msl::topics::kCameraInfo);
   std::unique_ptr<cd::FrameSource> source;
   std::optional<cd::CameraCalibration> calibration;
   try {
@@ -197,10 +203,6 @@ int main(int argc, char** argv) {
     return p.source == "v4l2" ? 1 : msl::runtime::kConfigurationErrorExit;
   }
 
-  msl::runtime::Node node(options);
-  const auto on_signal = signals.on_signal([&node](int) { node.request_shutdown(); });
-  auto image_pub = node.create_publisher<sensor_msgs::msg::ImagePubSubType>(msl::topics::kImageRaw);
-  auto info_pub = node.create_publisher<sensor_msgs::msg::CameraInfoPubSubType>(msl::topics::kCameraInfo);
   sensor_msgs::msg::CameraInfo info;
   if (calibration) {
     info = camera_info(*calibration, p.frame_id);
