@@ -2,8 +2,8 @@
 # simulator's renderer) in a library of its own; the DDS node.
 add_library(msl_camera_driver_core STATIC src/camera_driver.cpp)
 target_include_directories(msl_camera_driver_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(msl_camera_driver_core PUBLIC msl_common_core opencv_core
-                      PRIVATE msl_dataset msl_robot_description opencv_imgcodecs opencv_imgproc opencv_videoio
+target_link_libraries(msl_camera_driver_core PUBLIC msl_common_core msl_robot_description opencv_core
+                      PRIVATE msl_dataset opencv_imgcodecs opencv_imgproc opencv_videoio
                               yaml-cpp)
 target_compile_features(msl_camera_driver_core PUBLIC cxx_std_17)
 

@@ -184,17 +184,7 @@ int main(int argc, char** argv) {
     }
     calibration =
         p.calibration_file.empty() ? source->calibration() : cd::load_opencv_calibration(p.calibration_file);
-    if (!calibration && robot_camera) {
-      cd::CameraCalibration c;
-      c.width = robot_camera->width_px;
-      c.height = robot_camera->height_px;
-      c.fx = robot_camera->intrinsics[0];
-      c.fy = robot_camera->intrinsics[1];
-      c.cx = robot_camera->intrinsics[2];
-      c.cy = robot_camera->intrinsics[3];
-      c.distortion.assign(robot_camera->distortion.begin(), robot_camera->distortion.end());
-      calibration = c;
-    }
+    if (!calibration && robot_camera) calibration = cd::calibration_of(*robot_camera);
   } catch (const cd::Cancelled&) {
     return 0;  // SIGINT while rendering the scenario
   } catch (const std::exception& e) {

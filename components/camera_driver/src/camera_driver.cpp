@@ -271,18 +271,21 @@ CameraCalibration load_opencv_calibration(const std::string& path) {
   return c;
 }
 
+CameraCalibration calibration_of(const robot_description::Camera& cam) {
+  CameraCalibration c;
+  c.width = cam.width_px;
+  c.height = cam.height_px;
+  c.fx = cam.intrinsics[0];
+  c.fy = cam.intrinsics[1];
+  c.cx = cam.intrinsics[2];
+  c.cy = cam.intrinsics[3];
+  c.distortion.assign(cam.distortion.begin(), cam.distortion.end());
+  return c;
+}
+
 CameraCalibration load_euroc_camera_yaml(const std::string& path) {
   try {
-    const robot_description::Camera cam = robot_description::read_camera_sensor_yaml(path);
-    CameraCalibration c;
-    c.width = cam.width_px;
-    c.height = cam.height_px;
-    c.fx = cam.intrinsics[0];
-    c.fy = cam.intrinsics[1];
-    c.cx = cam.intrinsics[2];
-    c.cy = cam.intrinsics[3];
-    c.distortion.assign(cam.distortion.begin(), cam.distortion.end());
-    return c;
+    return calibration_of(robot_description::read_camera_sensor_yaml(path));
   } catch (const robot_description::DescriptionError& e) {
     throw SourceError(std::string("calibration: ") + e.what());
   }

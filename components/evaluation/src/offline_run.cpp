@@ -36,14 +36,7 @@ DatasetInfo load_dataset_info(const std::string& root) {
   } catch (const robot_description::DescriptionError& e) {
     throw DatasetError(e.what());
   }
-  const auto& k = s.camera.intrinsics;
-  info.camera.width = s.camera.width_px;
-  info.camera.height = s.camera.height_px;
-  info.camera.fx = k[0];
-  info.camera.fy = k[1];
-  info.camera.cx = k[2];
-  info.camera.cy = k[3];
-  info.camera.distortion.assign(s.camera.distortion.begin(), s.camera.distortion.end());
+  info.camera = camera_driver::calibration_of(s.camera);
   info.camera_rate_hz = s.camera.rate_hz;
   if (s.has_mount) info.T_kicker_camera = s.camera.T_kicker_camera;
   info.wheel_radius_m = s.wheel_radius_m;
@@ -119,12 +112,8 @@ std::optional<geometry::Pose3> true_camera_pose(const DatasetInfo& info, const s
   p.theta_rad = r0.pose.theta_rad + a * std::remainder(r1.pose.theta_rad - r0.pose.theta_rad, 2.0 * M_PI);
   const KickerSample &k0 = *(k - 1), &k1 = *k;
   const double b = static_cast<double>(t - k0.stamp) / static_cast<double>(k1.stamp - k0.stamp);
-  const Eigen::Matrix4d m =
-      Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(info.T_kicker_camera->data());
-  geometry::Pose3 mount;
-  mount.rotation = Eigen::Quaterniond(m.topLeftCorner<3, 3>()).normalized();
-  mount.translation = m.topRightCorner<3, 1>();
-  return geometry::camera_pose_in_world(p, k0.angle_rad + b * (k1.angle_rad - k0.angle_rad), mount);
+  return geometry::camera_pose_in_world(p, k0.angle_rad + b * (k1.angle_rad - k0.angle_rad),
+                                        geometry::pose_from_row_major(*info.T_kicker_camera));
 }
 
 bool ball_in_flight(const BallTruth& s, double ball_radius_m) {

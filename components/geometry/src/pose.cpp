@@ -49,4 +49,21 @@ Pose3 interpolate(const Pose3& a, const Pose3& b, double s) {
   return Pose3(q.normalized(), t);
 }
 
+Pose3 pose_from_row_major(const std::array<double, 16>& m) {
+  Eigen::Matrix3d r;
+  r << m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10];
+  return Pose3(Eigen::Quaterniond(r).normalized(), Eigen::Vector3d(m[3], m[7], m[11]));
+}
+
+std::array<double, 16> row_major_of(const Pose3& pose) {
+  const Eigen::Matrix3d r = pose.rotation.toRotationMatrix();
+  std::array<double, 16> m{};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) m[static_cast<std::size_t>(i * 4 + j)] = r(i, j);
+    m[static_cast<std::size_t>(i * 4 + 3)] = pose.translation(i);
+  }
+  m[15] = 1.0;
+  return m;
+}
+
 }  // namespace msl::geometry

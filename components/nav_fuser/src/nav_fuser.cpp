@@ -19,14 +19,6 @@ geometry::PoseHistoryParams history_params(const CameraParams& c) {
 constexpr double kNominalImuPeriodS = 0.005;  // noise of the very first gyro sample (no interval yet)
 }  // namespace
 
-geometry::Pose3 pose_from_row_major(const std::array<double, 16>& m) {
-  Eigen::Matrix3d r;
-  r << m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10];
-  Eigen::Quaterniond q(r);
-  q.normalize();
-  return geometry::Pose3(q, Eigen::Vector3d(m[3], m[7], m[11]));
-}
-
 WheelOdometry wheel_odometry(const WheelParams& w, double d_left, double d_right, double dt) {
   WheelOdometry o;
   const double r = w.radius_m;

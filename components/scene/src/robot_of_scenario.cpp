@@ -21,14 +21,7 @@ robot_description::RobotDescription robot_description(const Scenario& s,
   r.camera.rate_hz = s.camera.rate_hz;
   r.camera.intrinsics = {k.fx_px, k.fy_px, k.cx_px, k.cy_px};
   r.camera.distortion = {d.k1, d.k2, d.p1, d.p2, d.k3};
-  const geometry::Pose3 T = s.kicker_camera_pose();
-  const Eigen::Matrix3d R = T.rotation.toRotationMatrix();
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) r.camera.T_kicker_camera[i * 4 + j] = R(i, j);
-    r.camera.T_kicker_camera[i * 4 + 3] = T.translation(i);
-  }
-  r.camera.T_kicker_camera[12] = r.camera.T_kicker_camera[13] = r.camera.T_kicker_camera[14] = 0.0;
-  r.camera.T_kicker_camera[15] = 1.0;
+  r.camera.T_kicker_camera = geometry::row_major_of(s.kicker_camera_pose());
   r.ball.radius_m = s.ball.radius_m;
   r.ball.mass_kg = s.physics.ball_mass_kg;
   r.start = robot_description::StartPose{s.robot.initial_pose.x_m, s.robot.initial_pose.y_m,

@@ -319,11 +319,7 @@ void apply_robot_description(const robot_description::RobotDescription& d, Scena
   const auto& k = d.camera.distortion;
   c.distortion = geometry::RadTanDistortion{k[0], k[1], k[2], k[3], k[4]};
   c.rate_hz = d.camera.rate_hz;
-  const auto& m = d.camera.T_kicker_camera;
-  Eigen::Matrix3d rotation;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) rotation(i, j) = m[static_cast<std::size_t>(i * 4 + j)];
-  c.mount = geometry::Pose3(Eigen::Quaterniond(rotation).normalized(), Eigen::Vector3d(m[3], m[7], m[11]));
+  c.mount = geometry::pose_from_row_major(d.camera.T_kicker_camera);
   s->ball.radius_m = d.ball.radius_m;
   s->physics.ball_mass_kg = d.ball.mass_kg;
 }

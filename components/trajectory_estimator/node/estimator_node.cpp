@@ -20,13 +20,6 @@ geometry::Pose3 from_rpy(const std::vector<double>& v) {
   return geometry::Pose3(q, Eigen::Vector3d(v[0], v[1], v[2]));
 }
 
-geometry::Pose3 from_row_major(const std::vector<double>& m) {
-  Eigen::Matrix3d r;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r(i, j) = m[static_cast<std::size_t>(i * 4 + j)];
-  return geometry::Pose3(Eigen::Quaterniond(r).normalized(), Eigen::Vector3d(m[3], m[7], m[11]));
-}
-
 geometry::Pose3 from_msg(const geometry_msgs::msg::Quaternion& q, double x, double y, double z) {
   return geometry::Pose3(Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized(),
                          Eigen::Vector3d(x, y, z));
@@ -107,8 +100,8 @@ EstimatorNode::EstimatorNode(runtime::Node& node, const EstimatorParams& core,
       manager_(core),
       marker_model_(core.motion_model, core.physics),
       poses_(geometry::PoseHistoryParams{512, settings.pose_max_gap_s, settings.pose_max_extrapolation_s}),
-      camera_in_kicker_(settings.T_kicker_camera.size() == 16 ? from_row_major(settings.T_kicker_camera)
-                                                              : from_rpy(settings.camera_in_kicker)) {
+      camera_in_kicker_(settings.T_kicker_camera ? geometry::pose_from_row_major(*settings.T_kicker_camera)
+                                                 : from_rpy(settings.camera_in_kicker)) {
   if (settings_.fallback_intrinsics.size() == 4) {
     const auto& k = settings_.fallback_intrinsics;
     const auto& d = settings_.fallback_distortion;

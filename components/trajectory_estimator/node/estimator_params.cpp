@@ -187,7 +187,7 @@ void finish_estimator_params(EstimatorNodeParams* node, EstimatorParams* c) {
   EstimatorNodeParams& n = *node;
   if (!n.robot.empty()) {
     const robot_description::RobotDescription r = robot_description::load_robot_description(n.robot);
-    n.T_kicker_camera.assign(r.camera.T_kicker_camera.begin(), r.camera.T_kicker_camera.end());
+    n.T_kicker_camera = r.camera.T_kicker_camera;
     n.kicker_joint = r.joints.kicker;
     n.fallback_intrinsics.assign(r.camera.intrinsics.begin(), r.camera.intrinsics.end());
     n.fallback_distortion.assign(r.camera.distortion.begin(), r.camera.distortion.end());

@@ -2,6 +2,8 @@
 // EstimatorParams and the node's own settings. The only place that maps configuration to the core struct.
 #pragma once
 
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,7 +31,7 @@ struct EstimatorNodeParams {
   /// frame. Default: the default robot's (config/robots/default.yaml), 0.2 m forward, 0.7 m up, 12 deg up.
   std::vector<double> camera_in_kicker{0.2, 0.0, 0.7, -1.3613568165555772, 0.0, -1.5707963267948966};
   /// From `robot`: the mount as a row-major 4x4 (wins over camera_in_kicker).
-  std::vector<double> T_kicker_camera;
+  std::optional<std::array<double, 16>> T_kicker_camera;
   /// Intrinsics fx, fy, cx, cy [px] used until /camera/camera_info arrives (empty: wait for camera_info).
   std::vector<double> fallback_intrinsics{};
   std::vector<double> fallback_distortion{0.0, 0.0, 0.0, 0.0, 0.0};

@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "msl/common/time.hpp"
+#include "msl/robot_description/robot_description.hpp"
 
 namespace msl::camera_driver {
 
@@ -32,6 +33,8 @@ struct CameraCalibration {
 CameraCalibration load_opencv_calibration(const std::string& path);
 /// DATASET.md cam0/sensor.yaml (EuRoC keys; the %YAML:1.0 line is skipped).
 CameraCalibration load_euroc_camera_yaml(const std::string& path);
+/// The calibration of a robot description's camera.
+CameraCalibration calibration_of(const robot_description::Camera& camera);
 
 /// One image with its exposure mid-point stamp.
 struct Frame {

@@ -4,6 +4,8 @@
 // axis at floor level); camera optical frame (z forward, x right, y down).
 #pragma once
 
+#include <array>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -55,5 +57,11 @@ Pose3 camera_pose_in_world(const PlanarPose& robot, double kicker_angle_rad, con
 /// Interpolation between poses: s = 0 gives a, s = 1 gives b; position linear, rotation slerp on the shortest
 /// path. s outside [0, 1] extrapolates with the same constant rates.
 Pose3 interpolate(const Pose3& a, const Pose3& b, double s);
+
+/// A pose from a row-major 4x4 (EuRoC T_BS convention, config/robots T_kicker_camera); the rotation is
+/// re-orthonormalised.
+Pose3 pose_from_row_major(const std::array<double, 16>& m);
+/// The row-major 4x4 of a pose (last row 0 0 0 1).
+std::array<double, 16> row_major_of(const Pose3& pose);
 
 }  // namespace msl::geometry

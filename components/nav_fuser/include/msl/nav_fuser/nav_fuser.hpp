@@ -23,8 +23,8 @@
 
 namespace msl::nav_fuser {
 
-/// T_kicker_camera from a row-major 4x4 (EuRoC T_BS convention); the rotation is re-orthonormalised.
-geometry::Pose3 pose_from_row_major(const std::array<double, 16>& m);
+/// T_kicker_camera from a row-major 4x4 (EuRoC T_BS convention).
+using geometry::pose_from_row_major;
 
 /// Wheel odometry of one joint interval: forward speed and yaw rate with their covariance.
 struct WheelOdometry {
