@@ -159,8 +159,16 @@ std::vector<ImuRow> read_imu(const std::string& root) {
   return out;
 }
 
-std::vector<BallRow> read_ball_truth(const std::string& root) {
-  const fs::path path = fs::path(root) / kBallTruth;
+std::string ball_truth_file(int index) { return "ball" + std::to_string(index) + "/data.csv"; }
+
+int ball_truth_count(const std::string& root) {
+  int n = 0;
+  while (is_file(fs::path(root) / ball_truth_file(n))) ++n;
+  return n;
+}
+
+std::vector<BallRow> read_ball_truth(const std::string& root, int ball) {
+  const fs::path path = fs::path(root) / ball_truth_file(ball);
   if (!is_file(path)) return {};
   std::vector<TimeNs> stamps;
   const auto rows = read_numeric_csv(path.string(), 7, &stamps);

@@ -7,6 +7,7 @@
 // true camera from robot0, the kicker joint and cam0's mount, the frames of cam0; its drag coefficient is
 // --cd. The end-to-end tests compare the live estimator with 2x this bound. Exit 0, 1 bad scenario, 2 bad
 // usage.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +19,7 @@
 #include <cstdlib>
 #include <exception>
 #include <string>
+#include <utility>
 
 #include "msl/evaluation/landing_crlb.hpp"
 #include "msl/evaluation/offline_run.hpp"
@@ -167,8 +169,14 @@ int main(int argc, char** argv) {
     params.physics.air_density_kgpm3 = s.physics.air_density_kgpm3;
     params.physics.ball_mass_kg = s.physics.ball_mass_kg;
     params.physics.ball_radius_m = s.ball.radius_m;
+    // Every ball's kicks in time order: the flights' numbering of FlightEvaluator.
+    std::vector<std::pair<int, sc::Kick>> kicks;
+    for (int ball = 0; ball < sim.ball_count(); ++ball)
+      for (const sc::Kick& kick : sim.ball_kicks(ball)) kicks.emplace_back(ball, kick);
+    std::stable_sort(kicks.begin(), kicks.end(),
+                     [](const auto& a, const auto& b) { return a.second.time_s < b.second.time_s; });
     int kick_number = 0;
-    for (const sc::Kick& kick : s.kicks) {
+    for (const auto& [ball, kick] : kicks) {
       ++kick_number;
       const auto kick_ns = static_cast<msl::TimeNs>(std::llround(kick.time_s * 1e9));
       std::vector<msl::evaluation::CrlbFrame> seen;
@@ -178,7 +186,7 @@ int main(int argc, char** argv) {
         const msl::TimeNs t = sim.frame_time(k);
         if (t <= kick_ns) continue;  // frames after the kick, as FlightEvaluator counts them
         ++after;
-        const sc::BallState b = sim.ball(t);
+        const sc::BallState b = sim.ball(t, ball);
         if (b.phase != sc::BallState::Phase::kFlight || b.bounces > 0) break;
         const msl::geometry::Pose3 pose = sim.camera_pose(t);
         const auto proj =

@@ -24,13 +24,13 @@
 
 namespace {
 
-// Whether a candidate lies on the true ball's image (the rule msl-eval uses too).
+// Whether a candidate lies on the true image of ball `ball` (the rule msl-eval uses too).
 bool holds_ball(const msl::scene::SceneSimulator& sim, msl::TimeNs scenario_t,
-                const msl_msgs::msg::BallCandidateArray& m) {
-  const auto b = sim.ball(scenario_t);
+                const msl_msgs::msg::BallCandidateArray& m, int ball) {
+  const auto b = sim.ball(scenario_t, ball);
   const auto pose = sim.camera_pose(scenario_t);
   const auto p = msl::scene::project_sphere(sim.camera(), pose.inverse().transform(b.position_m),
-                                            sim.scenario().ball.radius_m);
+                                            sim.ball_spec(ball).radius_m);
   if (!p) return false;
   for (const auto& c : m.candidates()) {
     const double d = std::hypot(c.u() - p->outline_centre_px.x(), c.v() - p->outline_centre_px.y());
@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
   if (auto code = msl::runtime::load_parameters(argc, argv, params, &options, finish)) return *code;
   msl::evaluation::FlightEvaluator evaluator(match_radius_m);  // outlive the node whose callbacks use them
   const msl::TimeNs time_zero = time_zero_ns + msl::from_seconds(time_zero_delay_s);
-  std::vector<std::pair<msl::TimeNs, bool>> detections;  // (image stamp, ball among the candidates)
+  // Per ball: (image stamp, the ball among the candidates).
+  std::vector<std::vector<std::pair<msl::TimeNs, bool>>> detections(scene ? scene->ball_count() : 0);
   msl::runtime::Node node(options);
   const auto on_signal = signals.on_signal([&node](int) { node.request_shutdown(); });
   node.create_subscription<msl_msgs::msg::BallStatePubSubType>(
@@ -78,15 +79,17 @@ int main(int argc, char** argv) {
         s.position = {m.position().x(), m.position().y(), m.position().z()};
         s.velocity = {m.velocity().x(), m.velocity().y(), m.velocity().z()};
         s.in_flight = m.in_flight();
-        evaluator.add_truth(s);
+        evaluator.add_truth(s, m.ball_id());
       });
   if (scene) {
     node.create_subscription<msl_msgs::msg::BallCandidateArrayPubSubType>(
         msl::topics::kBallCandidates,
         [&](const msl_msgs::msg::BallCandidateArray& m, const msl::runtime::SampleMeta&) {
           const msl::TimeNs stamp = msl::runtime::from_ros_time(m.header().stamp());
-          if (!detections.empty() && stamp <= detections.back().first) return;
-          detections.emplace_back(stamp, holds_ball(*scene, stamp - time_zero, m));
+          for (std::size_t b = 0; b < detections.size(); ++b) {
+            if (!detections[b].empty() && stamp <= detections[b].back().first) return;
+            detections[b].emplace_back(stamp, holds_ball(*scene, stamp - time_zero, m, static_cast<int>(b)));
+          }
         });
   }
   node.create_subscription<msl_msgs::msg::BallTrackArrayPubSubType>(
@@ -111,7 +114,8 @@ int main(int argc, char** argv) {
   if (scene) {
     int n = 0;
     for (const auto& r : evaluator.results(true)) {
-      const int first = msl::evaluation::first_detection_frame(detections, r);
+      const auto b = static_cast<std::size_t>(r.ball);
+      const int first = b < detections.size() ? msl::evaluation::first_detection_frame(detections[b], r) : -1;
       const int from = r.track_id && first > 0 ? r.frames_to_confirm - first + 1 : -1;
       std::printf("flight %d: first detection %d frames after the kick, track %d frames after it\n", ++n,
                   first, from);

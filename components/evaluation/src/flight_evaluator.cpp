@@ -17,23 +17,28 @@ int first_detection_frame(const std::vector<std::pair<TimeNs, bool>>& frames, co
   return -1;
 }
 
-void FlightEvaluator::add_truth(const TruthSample& s) {
-  if (!truth_.empty() && s.stamp <= truth_.back().stamp) return;
-  const bool was_flying = !truth_.empty() && truth_.back().in_flight;
-  truth_.push_back(s);
+void FlightEvaluator::add_truth(const TruthSample& s, int ball) {
+  if (ball < 0) return;
+  if (balls_.size() <= static_cast<std::size_t>(ball)) balls_.resize(static_cast<std::size_t>(ball) + 1);
+  std::vector<TruthSample>& truth = balls_[static_cast<std::size_t>(ball)].truth;
+  std::vector<Flight>& flights = balls_[static_cast<std::size_t>(ball)].flights;
+  if (!truth.empty() && s.stamp <= truth.back().stamp) return;
+  const bool was_flying = !truth.empty() && truth.back().in_flight;
+  truth.push_back(s);
   if (s.in_flight && !was_flying) {
     Flight f;
+    f.result.ball = ball;
     f.result.kick = s.stamp;
-    flights_.push_back(f);
+    flights.push_back(f);
     return;
   }
-  if (flights_.empty() || !flights_.back().open) return;
-  Flight& f = flights_.back();
+  if (flights.empty() || !flights.back().open) return;
+  Flight& f = flights.back();
   f.max_height_m = std::max(f.max_height_m, s.position.z());
   // The flight ends at the first floor contact (ball centre down to its radius); bounces after it do not
   // count. Sparse truth (50 Hz on /sim/ball_truth) can step over the contact: a vertical speed that turned
   // from falling to rising near the floor is a bounce between two samples.
-  const TruthSample& prev = truth_[truth_.size() - 2];
+  const TruthSample& prev = truth[truth.size() - 2];
   const bool high_enough = f.max_height_m > ball_radius_m_ + 0.1;
   const bool contact = s.position.z() <= ball_radius_m_ + 0.02 && s.velocity.z() <= 0.0 && high_enough;
   const bool bounced_between = high_enough && prev.velocity.z() < 0.0 && s.velocity.z() > 0.0 &&
@@ -67,10 +72,12 @@ void FlightEvaluator::add_truth(const TruthSample& s) {
     f.result.error_by_frame.emplace_back(frame, (point - f.result.true_landing).norm());
 }
 
-std::optional<TruthSample> FlightEvaluator::truth_at(TimeNs t) const {
-  auto it = std::lower_bound(truth_.begin(), truth_.end(), t,
+std::optional<TruthSample> FlightEvaluator::truth_at(TimeNs t, int ball) const {
+  if (ball < 0 || static_cast<std::size_t>(ball) >= balls_.size()) return std::nullopt;
+  const std::vector<TruthSample>& truth = balls_[static_cast<std::size_t>(ball)].truth;
+  auto it = std::lower_bound(truth.begin(), truth.end(), t,
                              [](const TruthSample& s, TimeNs v) { return s.stamp < v; });
-  if (it == truth_.end() || it == truth_.begin()) return std::nullopt;
+  if (it == truth.end() || it == truth.begin()) return std::nullopt;
   const TruthSample& b = *it;
   const TruthSample& a = *(it - 1);
   const double s = static_cast<double>(t - a.stamp) / static_cast<double>(b.stamp - a.stamp);
@@ -82,39 +89,65 @@ std::optional<TruthSample> FlightEvaluator::truth_at(TimeNs t) const {
 
 void FlightEvaluator::add_frame(TimeNs stamp, const std::vector<TrackSample>& tracks) {
   ++frames_;
-  // Frames after the kick: one stamped at the kick instant shows the ball where it rested.
-  if (flights_.empty() || !flights_.back().open || stamp <= flights_.back().result.kick) return;
-  Flight& f = flights_.back();
-  ++f.frames;
-  const auto truth = truth_at(stamp);
+  // The open flights of every ball, from the frame after the kick (one stamped at the kick instant shows
+  // the ball where it rested).
+  struct Active {
+    Flight* flight;
+    std::optional<TruthSample> truth;
+  };
+  std::vector<Active> active;
+  for (std::size_t b = 0; b < balls_.size(); ++b) {
+    auto& flights = balls_[b].flights;
+    if (flights.empty() || !flights.back().open || stamp <= flights.back().result.kick) continue;
+    ++flights.back().frames;
+    active.push_back({&flights.back(), truth_at(stamp, static_cast<int>(b))});
+  }
+  if (active.empty()) return;
   for (const TrackSample& t : tracks) {
     if (!t.confirmed) continue;
-    const bool known_ball = std::find(ball_tracks_.begin(), ball_tracks_.end(), t.id) != ball_tracks_.end();
-    if (!f.result.track_id && !known_ball && truth &&
-        (t.position - truth->position).norm() < match_radius_m_) {
+    bool known_ball = std::find(ball_tracks_.begin(), ball_tracks_.end(), t.id) != ball_tracks_.end();
+    // A new track near a ball in flight without one follows that ball.
+    for (Active& a : active) {
+      Flight& f = *a.flight;
+      if (known_ball || f.result.track_id || !a.truth ||
+          (t.position - a.truth->position).norm() >= match_radius_m_)
+        continue;
       f.result.track_id = t.id;
       f.result.frames_to_confirm = f.frames;
       f.result.confirmed_stamp = stamp;
       ball_tracks_.push_back(t.id);
-    } else if (!known_ball && f.result.track_id != t.id &&
-               std::find(f.result.false_tracks.begin(), f.result.false_tracks.end(), t.id) ==
-                   f.result.false_tracks.end()) {
-      f.result.false_tracks.push_back(t.id);
+      known_ball = true;
     }
-    if (f.result.track_id == t.id && t.has_impact) {
-      f.last_prediction = t.impact;
-      f.predictions.emplace_back(f.frames, t.impact);
-      // The newest prediction up to frame N is what the robot had at frame N.
-      if (f.frames <= 10) f.prediction_at_10 = t.impact;
-      if (f.frames <= 20) f.prediction_at_20 = t.impact;
+    for (Active& a : active) {
+      Flight& f = *a.flight;
+      if (f.result.track_id == t.id) {
+        if (!t.has_impact) continue;
+        f.last_prediction = t.impact;
+        f.predictions.emplace_back(f.frames, t.impact);
+        // The newest prediction up to frame N is what the robot had at frame N.
+        if (f.frames <= 10) f.prediction_at_10 = t.impact;
+        if (f.frames <= 20) f.prediction_at_20 = t.impact;
+      } else if (!known_ball && std::find(f.result.false_tracks.begin(), f.result.false_tracks.end(), t.id) ==
+                                    f.result.false_tracks.end()) {
+        f.result.false_tracks.push_back(t.id);
+      }
     }
   }
 }
 
+std::vector<const FlightEvaluator::Flight*> FlightEvaluator::flights_in_kick_order() const {
+  std::vector<const Flight*> out;
+  for (const Ball& b : balls_)
+    for (const Flight& f : b.flights) out.push_back(&f);
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Flight* a, const Flight* b) { return a->result.kick < b->result.kick; });
+  return out;
+}
+
 std::vector<FlightResult> FlightEvaluator::results(bool include_open) const {
   std::vector<FlightResult> out;
-  for (const Flight& f : flights_)
-    if (!f.open || include_open) out.push_back(f.result);
+  for (const Flight* f : flights_in_kick_order())
+    if (!f->open || include_open) out.push_back(f->result);
   return out;
 }
 
@@ -126,15 +159,21 @@ std::string FlightEvaluator::report(bool include_open) const {
     return std::string(buf);
   };
   std::string out =
-      "flight  kick [s]  track  frames-to-track  true landing (x, y) [m]  "
+      "flight  ball  kick [s]  track  frames-to-track  true landing (x, y) [m]  "
       "error@10f  error@20f  error@last [m]  false tracks\n";
   int n = 0;
-  const TimeNs t0 = truth_.empty() ? 0 : truth_.front().stamp;
-  for (const Flight& f : flights_) {
+  TimeNs t0 = 0;
+  bool have_t0 = false;
+  for (const Ball& b : balls_)
+    if (!b.truth.empty() && (!have_t0 || b.truth.front().stamp < t0))
+      t0 = b.truth.front().stamp, have_t0 = true;
+  for (const Flight* fp : flights_in_kick_order()) {
+    const Flight& f = *fp;
     if (f.open && !include_open) continue;
     const FlightResult& r = f.result;
     char line[256];
-    std::snprintf(line, sizeof line, "%6d  %8.2f  %5s  %15d  %s  %9s  %9s  %14s  %zu\n", ++n, to_seconds(r.kick - t0),
+    std::snprintf(line, sizeof line, "%6d  %4d  %8.2f  %5s  %15d  %s  %9s  %9s  %14s  %zu\n", ++n, r.ball,
+                  to_seconds(r.kick - t0),
                   r.track_id ? std::to_string(*r.track_id).c_str() : "none", r.frames_to_confirm,
                   f.open ? "      (still in flight)" : [&] {
                     static thread_local char b[64];

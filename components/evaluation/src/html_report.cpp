@@ -314,12 +314,16 @@ std::string html_report(const RunResult& run, const Metrics& m, const ReportOpti
     }
   // True ball, split into flight pieces for the plots (the resting ball is a dot).
   std::vector<std::vector<std::array<double, 4>>> flights_truth;
-  bool flying = false;
-  for (const BallTruth& b : run.ball_truth) {
-    const bool f = ball_in_flight(b, run.ball_radius_m);
-    if (f && !flying) flights_truth.emplace_back();
-    if (f) flights_truth.back().push_back({secs(b.stamp), b.position.x(), b.position.y(), b.position.z()});
-    flying = f;
+  std::vector<const std::vector<BallTruth>*> truths{&run.ball_truth};
+  for (const auto& t : run.other_ball_truth) truths.push_back(&t);
+  for (const auto* truth : truths) {
+    bool flying = false;
+    for (const BallTruth& b : *truth) {
+      const bool f = ball_in_flight(b, run.ball_radius_m);
+      if (f && !flying) flights_truth.emplace_back();
+      if (f) flights_truth.back().push_back({secs(b.stamp), b.position.x(), b.position.y(), b.position.z()});
+      flying = f;
+    }
   }
   const std::string title = options.title.empty() ? "msl-eval: " + run.info.name : options.title;
 
@@ -345,7 +349,8 @@ std::string html_report(const RunResult& run, const Metrics& m, const ReportOpti
 
   // Per-flight table.
   if (m.has_truth) {
-    html << "<h2>Flights</h2>\n<table><tr><th>flight</th><th>kick [s]</th><th>track</th><th>frames to track"
+    html << "<h2>Flights</h2>\n<table><tr><th>flight</th><th>ball</th><th>kick "
+            "[s]</th><th>track</th><th>frames to track"
             "</th><th>first detection [frame]</th><th>frames from detection</th><th>true landing (x, y) "
             "[m]</th>"
             "<th>error @10 f [m]</th><th>error @20 f [m]</th><th>error @last [m]</th><th>false "
@@ -353,9 +358,9 @@ std::string html_report(const RunResult& run, const Metrics& m, const ReportOpti
     int n = 0;
     for (const FlightMetrics& f : m.flights) {
       const FlightResult& r = f.result;
-      html << "<tr><td>" << ++n << "</td><td>" << fmt(secs(r.kick)) << "</td><td class=\""
-           << (r.track_id ? "ok\">" + std::to_string(*r.track_id) : "bad\">none") << "</td><td>"
-           << (r.track_id ? std::to_string(r.frames_to_confirm) : "&ndash;") << "</td><td>"
+      html << "<tr><td>" << ++n << "</td><td>" << r.ball << "</td><td>" << fmt(secs(r.kick))
+           << "</td><td class=\"" << (r.track_id ? "ok\">" + std::to_string(*r.track_id) : "bad\">none")
+           << "</td><td>" << (r.track_id ? std::to_string(r.frames_to_confirm) : "&ndash;") << "</td><td>"
            << (f.first_detection_frame > 0 ? std::to_string(f.first_detection_frame) : "&ndash;")
            << "</td><td>"
            << (f.frames_from_detection >= 0 ? std::to_string(f.frames_from_detection) : "&ndash;")
@@ -365,7 +370,7 @@ std::string html_report(const RunResult& run, const Metrics& m, const ReportOpti
            << "</td><td>" << fmt_opt(r.error_last_frame) << "</td><td class=\""
            << (r.false_tracks.empty() ? "ok" : "bad") << "\">" << r.false_tracks.size() << "</td></tr>\n";
     }
-    if (m.flights.empty()) html << "<tr><td colspan=\"11\">no kick in the ground truth</td></tr>\n";
+    if (m.flights.empty()) html << "<tr><td colspan=\"12\">no kick in the ground truth</td></tr>\n";
     html << "</table>\n<p>False tracks over the whole run: <span class=\""
          << (m.false_tracks.empty() ? "ok\">none" : "bad\">" + std::to_string(m.false_tracks.size()))
          << "</span>";

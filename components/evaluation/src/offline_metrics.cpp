@@ -99,30 +99,34 @@ Metrics compute_metrics(const RunResult& run, double match_radius_m) {
   m.match_radius_m = match_radius_m;
   m.has_truth = !run.ball_truth.empty();
   FlightEvaluator evaluator(match_radius_m, run.ball_radius_m);
-  std::size_t next_truth = 0;
+  std::vector<const std::vector<BallTruth>*> truths{&run.ball_truth};
+  for (const auto& t : run.other_ball_truth) truths.push_back(&t);
+  std::vector<std::size_t> next_truth(truths.size(), 0);
   const auto add_truth_through = [&](TimeNs stamp) {
-    while (next_truth < run.ball_truth.size() && run.ball_truth[next_truth].stamp <= stamp) {
-      const BallTruth& b = run.ball_truth[next_truth++];
-      evaluator.add_truth({b.stamp, b.position, b.velocity, ball_in_flight(b, run.ball_radius_m)});
-    }
-    // One sample beyond the frame, so the evaluator can interpolate at its stamp.
-    if (next_truth < run.ball_truth.size()) {
-      const BallTruth& b = run.ball_truth[next_truth++];
-      evaluator.add_truth({b.stamp, b.position, b.velocity, ball_in_flight(b, run.ball_radius_m)});
+    for (std::size_t ball = 0; ball < truths.size(); ++ball) {
+      const std::vector<BallTruth>& truth = *truths[ball];
+      std::size_t& next = next_truth[ball];
+      const auto add = [&](const BallTruth& b) {
+        evaluator.add_truth({b.stamp, b.position, b.velocity, ball_in_flight(b, run.ball_radius_m)},
+                            static_cast<int>(ball));
+      };
+      while (next < truth.size() && truth[next].stamp <= stamp) add(truth[next++]);
+      // One sample beyond the frame, so the evaluator can interpolate at its stamp.
+      if (next < truth.size()) add(truth[next++]);
     }
   };
 
   DetectionStats& d = m.detection;
   d.frames_unreadable = run.frames_unreadable;
   std::map<std::uint32_t, TrackSummary> tracks;
-  // Per processed frame: stamp, for the detection-relative timing of flights.
-  std::vector<std::pair<TimeNs, bool>> processed_frames;  // (stamp, ball detected)
+  // Per ball and processed frame: (stamp, the ball detected), for the detection-relative timing of flights.
+  std::vector<std::vector<std::pair<TimeNs, bool>>> processed_frames(truths.size());
   for (const FrameRecord& f : run.frames) {
     ++d.frames;
     d.candidates += f.candidates.size();
     if (!f.candidates.empty()) ++d.frames_with_candidates;
     const bool detected = std::any_of(f.candidates.begin(), f.candidates.end(),
-                                      [](const CandidateRecord& c) { return c.ball; });
+                                      [](const CandidateRecord& c) { return c.ball_index == 0; });
     if (m.has_truth) {
       for (const auto& c : f.candidates)
         if (!c.ball) ++d.other_candidates;
@@ -133,10 +137,16 @@ Metrics compute_metrics(const RunResult& run, double match_radius_m) {
     }
     if (!f.processed) continue;
     ++d.frames_processed;
-    processed_frames.emplace_back(f.stamp, detected);
+    for (std::size_t ball = 0; ball < truths.size(); ++ball)
+      processed_frames[ball].emplace_back(
+          f.stamp, std::any_of(f.candidates.begin(), f.candidates.end(), [&](const CandidateRecord& c) {
+            return c.ball_index == static_cast<int>(ball);
+          }));
     add_truth_through(f.stamp);
     std::vector<TrackSample> samples;
-    const auto truth = m.has_truth ? interpolate_truth(run.ball_truth, f.stamp) : std::nullopt;
+    std::vector<BallTruth> balls_now;  // every ball's true position at the frame
+    for (const auto* truth : truths)
+      if (const auto b = interpolate_truth(*truth, f.stamp)) balls_now.push_back(*b);
     for (const te::TrackOutput& t : f.tracks) {
       TrackSample s;
       s.id = t.id;
@@ -153,7 +163,9 @@ Metrics compute_metrics(const RunResult& run, double match_radius_m) {
       }
       ++ts.confirmed_updates;
       ts.last_update = f.stamp;
-      if (truth && (s.position - truth->position).norm() < match_radius_m) ++ts.near_ball;
+      if (std::any_of(balls_now.begin(), balls_now.end(),
+                      [&](const BallTruth& b) { return (s.position - b.position).norm() < match_radius_m; }))
+        ++ts.near_ball;
     }
     evaluator.add_frame(f.stamp, samples);
   }
@@ -162,7 +174,8 @@ Metrics compute_metrics(const RunResult& run, double match_radius_m) {
   for (const FlightResult& r : evaluator.results(true)) {
     FlightMetrics fm;
     fm.result = r;
-    fm.first_detection_frame = first_detection_frame(processed_frames, r);
+    fm.first_detection_frame =
+        first_detection_frame(processed_frames.at(static_cast<std::size_t>(r.ball)), r);
     if (r.track_id && fm.first_detection_frame > 0)
       fm.frames_from_detection = r.frames_to_confirm - fm.first_detection_frame + 1;
     m.flights.push_back(fm);
@@ -287,7 +300,7 @@ std::string metrics_json(const Metrics& m, const RunResult& run) {
   for (std::size_t i = 0; i < m.flights.size(); ++i) {
     const FlightMetrics& f = m.flights[i];
     const FlightResult& r = f.result;
-    o << (i ? ",\n" : "\n") << "    {\"kick_s\": " << num(to_seconds(r.kick - t0))
+    o << (i ? ",\n" : "\n") << "    {\"ball\": " << r.ball << ", \"kick_s\": " << num(to_seconds(r.kick - t0))
       << ", \"landed\": " << (r.landing != 0 ? "true" : "false")
       << ", \"landing_s\": " << (r.landing != 0 ? num(to_seconds(r.landing - t0)) : "null")
       << ", \"true_landing_m\": "

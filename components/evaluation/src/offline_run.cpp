@@ -64,10 +64,10 @@ void apply_dataset(const DatasetInfo& info, nav_fuser::NavFuserParams* p) {
   if (info.T_kicker_camera) p->camera.T_kicker_camera = *info.T_kicker_camera;
 }
 
-std::vector<BallTruth> load_ball_truth(const std::string& root) {
+std::vector<BallTruth> load_ball_truth(const std::string& root, int ball) {
   std::vector<BallTruth> out;
   try {
-    for (const auto& r : dataset::read_ball_truth(root))
+    for (const auto& r : dataset::read_ball_truth(root, ball))
       out.push_back({r.stamp, r.position_m, r.velocity_mps});
   } catch (const dataset::DatasetError& e) {
     throw DatasetError(e.what());
@@ -143,6 +143,8 @@ RunResult run_dataset(const std::string& root, const OfflineConfig& config) {
   run.ball_radius_m = config.estimator.physics.ball_radius_m;
   const fs::path dir(root);
   run.ball_truth = load_ball_truth(root);
+  for (int b = 1; b < dataset::ball_truth_count(root); ++b)
+    run.other_ball_truth.push_back(load_ball_truth(root, b));
   run.robot_truth = load_robot_truth(root);
 
   robot_sim::RobotDataset sensors;
@@ -228,18 +230,23 @@ RunResult run_dataset(const std::string& root, const OfflineConfig& config) {
         rec.camera_position_error_m = (truth->translation - pose->translation).norm();
       }
     }
-    if (pose && !run.ball_truth.empty()) {
-      if (const auto b = interpolate_truth(run.ball_truth, frame.stamp)) {
-        const Eigen::Vector3d pc = pose->inverse().transform(b->position);
-        if (const auto px = camera.project(pc, 0.05)) {
-          const double radius_px = camera.intrinsics().fx_px * run.ball_radius_m / pc.z();
-          if (camera.in_image(*px, -radius_px)) {
-            rec.true_ball_px = *px;
-            for (auto& c : rec.candidates)
-              c.ball = detection_on_ball((Eigen::Vector2d(c.u_px, c.v_px) - *px).norm(), radius_px,
-                                         config.ball_match_px);
-          }
-        }
+    for (int ball = 0; pose && ball <= static_cast<int>(run.other_ball_truth.size()); ++ball) {
+      const auto& truth =
+          ball == 0 ? run.ball_truth : run.other_ball_truth[static_cast<std::size_t>(ball - 1)];
+      const auto b = interpolate_truth(truth, frame.stamp);
+      if (!b) continue;
+      const Eigen::Vector3d pc = pose->inverse().transform(b->position);
+      const auto px = camera.project(pc, 0.05);
+      if (!px) continue;
+      const double radius_px = camera.intrinsics().fx_px * run.ball_radius_m / pc.z();
+      if (!camera.in_image(*px, -radius_px)) continue;
+      if (ball == 0) rec.true_ball_px = *px;
+      for (auto& c : rec.candidates) {
+        if (c.ball || !detection_on_ball((Eigen::Vector2d(c.u_px, c.v_px) - *px).norm(), radius_px,
+                                         config.ball_match_px))
+          continue;
+        c.ball = true;
+        c.ball_index = ball;
       }
     }
     const trajectory_estimator::FrameOutput out =

@@ -148,7 +148,8 @@ ExportResult export_recording(McapReader& reader, const ExportOptions& o) {
     track_name[topic] = std::filesystem::path(path).filename().string();
     result.rows[track_name[topic]] = 0;
   }
-  std::unique_ptr<std::ofstream> cam, imu, joints, ball_truth, robot_truth;
+  std::unique_ptr<std::ofstream> cam, imu, joints, robot_truth;
+  std::map<int, std::unique_ptr<std::ofstream>> ball_truth;  // by ball_id: ball0, ball1, ...
   const fs::path dir = staging.path;
   if (!o.dataset_dir.empty()) {
     std::filesystem::create_directories(dir / "cam0" / "data");
@@ -275,16 +276,19 @@ ExportResult export_recording(McapReader& reader, const ExportOptions& o) {
         continue;
       }
       if (ball) {
-        if (!ball_truth) {
-          ball_truth = open_out(dir / dataset::kBallTruth, std::string(dataset::kBallTruthHeader) + "\n");
-          result.rows["ball0"] = 0;
+        const int id = ball_msg.ball_id();
+        const std::string folder = "ball" + std::to_string(id);
+        auto& out = ball_truth[id];
+        if (!out) {
+          out = open_out(dir / dataset::ball_truth_file(id), std::string(dataset::kBallTruthHeader) + "\n");
+          result.rows[folder] = 0;
         }
         const auto& p = ball_msg.position();
         const auto& v = ball_msg.velocity();
-        *ball_truth << dataset::ball_line(
-                           {ns(ball_msg.header().stamp()), {p.x(), p.y(), p.z()}, {v.x(), v.y(), v.z()}})
-                    << "\n";
-        ++result.rows["ball0"];
+        *out << dataset::ball_line(
+                    {ns(ball_msg.header().stamp()), {p.x(), p.y(), p.z()}, {v.x(), v.y(), v.z()}})
+             << "\n";
+        ++result.rows[folder];
       } else {
         if (!robot_truth) {
           robot_truth = open_out(dir / dataset::kRobotTruth, std::string(dataset::kRobotTruthHeader) + "\n");
@@ -334,15 +338,18 @@ ExportResult export_recording(McapReader& reader, const ExportOptions& o) {
     }
   }
   if (reader.end() == ReadEnd::kDamaged) result.damage = reader.error();
-  for (auto* f : {cam.get(), imu.get(), joints.get(), ball_truth.get(), robot_truth.get()})
+  for (auto* f : {cam.get(), imu.get(), joints.get(), robot_truth.get()})
     if (f && !f->flush()) throw std::runtime_error("write error in " + dir.string());
+  for (auto& [id, f] : ball_truth)
+    if (!f->flush())
+      throw std::runtime_error("write error in " + (dir / dataset::ball_truth_file(id)).string());
   for (auto& [t, f] : track_out)
     if (!f->flush()) throw std::runtime_error("write error in the CSV of " + t);
   if (o.dataset_dir.empty()) return result;
   cam.reset();
   imu.reset();
   joints.reset();
-  ball_truth.reset();
+  ball_truth.clear();
   robot_truth.reset();
 
   if (!o.data_only) {
@@ -450,9 +457,12 @@ ExportResult export_recording(McapReader& reader, const ExportOptions& o) {
       accel_src = "accelerometer noise: not on any topic nor in the nav fuser config, left out";
     }
     notes.accelerometer_random_walk_known = false;
-    notes.imu0 = {from, "rate_hz: median interval of the " + std::to_string(imu_stamps.size()) + " Imu stamps on " +
-                            o.imu_topic,
-                  "gyroscope noise: " + sc.source, accel_src, "accelerometer_random_walk: not known, left out",
+    notes.imu0 = {from,
+                  "rate_hz: median interval of the " + std::to_string(imu_stamps.size()) + " Imu stamps on " +
+                      o.imu_topic,
+                  "gyroscope noise: " + sc.source,
+                  accel_src,
+                  "accelerometer_random_walk: not known, left out",
                   "T_BS: " + imu_mount_src};
     result.provenance.push_back("imu0/sensor.yaml rate_hz " + rate_text(imu_rate) + ": Imu stamps on " +
                                 o.imu_topic);

@@ -155,18 +155,21 @@ int main(int argc, char** argv) {
           ++next_truth;
           robot_pub->publish(robot_truth_message(truth_for_topics(tt), time_zero + tt, p));
           if (!scene) continue;
-          const msl::scene::BallState b = scene->ball(tt);
-          msl_msgs::msg::BallState m;
-          m.header().stamp(msl::runtime::to_ros_time(time_zero + tt));
-          m.header().frame_id(p.world_frame);
-          m.position().x(b.position_m.x());
-          m.position().y(b.position_m.y());
-          m.position().z(b.position_m.z());
-          m.velocity().x(b.velocity_mps.x());
-          m.velocity().y(b.velocity_mps.y());
-          m.velocity().z(b.velocity_mps.z());
-          m.in_flight(b.phase == msl::scene::BallState::Phase::kFlight);
-          ball_pub->publish(m);
+          for (int i = 0; i < scene->ball_count(); ++i) {
+            const msl::scene::BallState b = scene->ball(tt, i);
+            msl_msgs::msg::BallState m;
+            m.header().stamp(msl::runtime::to_ros_time(time_zero + tt));
+            m.header().frame_id(p.world_frame);
+            m.position().x(b.position_m.x());
+            m.position().y(b.position_m.y());
+            m.position().z(b.position_m.z());
+            m.velocity().x(b.velocity_mps.x());
+            m.velocity().y(b.velocity_mps.y());
+            m.velocity().z(b.velocity_mps.z());
+            m.in_flight(b.phase == msl::scene::BallState::Phase::kFlight);
+            m.ball_id(static_cast<std::uint8_t>(i));
+            ball_pub->publish(m);
+          }
         }
       }
     } else if (t >= 0 && p.source == "dataset") {

@@ -7,6 +7,7 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -34,8 +35,9 @@ ExportSummary export_dataset(const SceneSimulator& sim, const std::string& out_d
   const Scenario& sc = sim.scenario();
   if (duration_s <= 0) duration_s = sc.duration_s;
   const fs::path root(out_dir);
-  for (const char* sub : {"cam0/data", "imu0", "joints0", "ball0", "robot0"})
-    fs::create_directories(root / sub);
+  for (const char* sub : {"cam0/data", "imu0", "joints0", "robot0"}) fs::create_directories(root / sub);
+  for (int i = 0; i < sim.ball_count(); ++i)
+    fs::create_directories((root / dataset::ball_truth_file(i)).parent_path());
   ExportSummary summary;
 
   // Camera.
@@ -67,8 +69,11 @@ ExportSummary export_dataset(const SceneSimulator& sim, const std::string& out_d
   imu_csv << dataset::kImuHeader << "\n";
   auto joints_csv = open_out(root / dataset::kJoints);
   joints_csv << dataset::joints_header() << "\n";
-  auto ball_csv = open_out(root / dataset::kBallTruth);
-  ball_csv << dataset::kBallTruthHeader << "\n";
+  std::vector<std::ofstream> ball_csv;
+  for (int i = 0; i < sim.ball_count(); ++i) {
+    ball_csv.push_back(open_out(root / dataset::ball_truth_file(i)));
+    ball_csv.back() << dataset::kBallTruthHeader << "\n";
+  }
   auto robot_csv = open_out(root / dataset::kRobotTruth);
   robot_csv << dataset::kRobotTruthHeader << "\n";
   const auto samples = static_cast<std::size_t>(std::floor(duration_s * imu.rate_hz + 1e-9));
@@ -87,8 +92,11 @@ ExportSummary export_dataset(const SceneSimulator& sim, const std::string& out_d
     const RobotTruth r = sim.robot(t);
     joints_csv << dataset::joint_line({stamp, r.left_wheel_rad, r.right_wheel_rad, r.kicker_rad}) << "\n";
     robot_csv << dataset::robot_line({stamp, r.pose.x_m, r.pose.y_m, r.pose.theta_rad}) << "\n";
-    const BallState b = sim.ball(t);
-    ball_csv << dataset::ball_line({stamp, b.position_m, b.velocity_mps}) << "\n";
+    for (int j = 0; j < sim.ball_count(); ++j) {
+      const BallState b = sim.ball(t, j);
+      ball_csv[static_cast<std::size_t>(j)] << dataset::ball_line({stamp, b.position_m, b.velocity_mps})
+                                            << "\n";
+    }
   }
   summary.imu_samples = summary.joint_samples = samples;
   // The sensor files: the scenario's robot, its joint angles written exactly (no encoder ticks).

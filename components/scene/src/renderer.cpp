@@ -326,9 +326,16 @@ RenderedFrame Renderer::render(TimeNs t, std::uint64_t noise_key) const {
     double distance;
   };
   std::vector<Item> items;
-  {
-    Item ball{"ball", true, sc.ball.radius_m, to_f(sc.ball.color_bgr), sim_.ball(t).position_m, {}, 0.0};
-    for (int k = 0; k < n; ++k) ball.centres.push_back(sim_.ball(times[k]).position_m);
+  for (int i = 0; i < sim_.ball_count(); ++i) {
+    const BallSpec& spec = sim_.ball_spec(i);
+    Item ball{i == 0 ? "ball" : "ball" + std::to_string(i),
+              true,
+              spec.radius_m,
+              to_f(spec.color_bgr),
+              sim_.ball(t, i).position_m,
+              {},
+              0.0};
+    for (int k = 0; k < n; ++k) ball.centres.push_back(sim_.ball(times[k], i).position_m);
     items.push_back(std::move(ball));
   }
   for (const Distractor& d : sc.distractors) {

@@ -177,6 +177,18 @@ Kick read_kick(MapReader r) {
   return k;
 }
 
+// `kicks:` of a ball, sorted by time.
+std::vector<Kick> read_kicks(MapReader* r) {
+  const YAML::Node list = r->child("kicks");
+  if (!list.IsSequence()) r->fail_at(list, r->full("kicks"), "expected a list");
+  std::vector<Kick> kicks;
+  for (std::size_t i = 0; i < list.size(); ++i)
+    kicks.push_back(read_kick(MapReader(list[i], r->source(), r->full("kicks[" + std::to_string(i) + "]"))));
+  std::stable_sort(kicks.begin(), kicks.end(),
+                   [](const Kick& a, const Kick& b) { return a.time_s < b.time_s; });
+  return kicks;
+}
+
 void read_physics(MapReader r, PhysicsSpec* p) {
   r.number("gravity_mps2", &p->gravity_mps2, 0, 30);
   r.number("drag_coefficient", &p->drag_coefficient, 0, 2);
@@ -376,11 +388,20 @@ Scenario parse(const YAML::Node& root, const std::string& source) {
   if (r.has("robot")) read_robot(r.sub("robot"), &s.robot);
   if (r.has("camera")) read_camera(r.sub("camera"), &s.camera);
   if (r.has("imu")) read_imu(r.sub("imu"), &s.imu);
-  if (r.has("kicks")) {
-    const YAML::Node list = r.child("kicks");
-    if (!list.IsSequence()) r.fail_at(list, "kicks", "expected a list");
+  if (r.has("kicks")) s.kicks = read_kicks(&r);
+  if (r.has("other_balls")) {
+    const YAML::Node list = r.child("other_balls");
+    if (!list.IsSequence()) r.fail_at(list, "other_balls", "expected a list");
     for (std::size_t i = 0; i < list.size(); ++i) {
-      s.kicks.push_back(read_kick(MapReader(list[i], source, "kicks[" + std::to_string(i) + "]")));
+      MapReader b(list[i], source, "other_balls[" + std::to_string(i) + "]");
+      OtherBall other;
+      other.ball = s.ball;  // radius and colour of the first ball unless given
+      if (b.has("kicks")) other.kicks = read_kicks(&b);
+      if (b.has("radius_m"))
+        b.fail_at(b.child("radius_m"), b.full("radius_m"),
+                  "every ball has the radius of `ball` (the physics)");
+      read_ball(b, &other.ball);
+      s.other_balls.push_back(std::move(other));
     }
   }
   if (r.has("distractors")) {
@@ -392,8 +413,6 @@ Scenario parse(const YAML::Node& root, const std::string& source) {
     }
   }
   r.finish();
-  std::stable_sort(s.kicks.begin(), s.kicks.end(),
-                   [](const Kick& a, const Kick& b) { return a.time_s < b.time_s; });
   return s;
 }
 

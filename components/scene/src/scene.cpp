@@ -49,10 +49,21 @@ std::optional<SphereProjection> project_sphere(const geometry::PinholeCamera& ca
 
 SceneSimulator::SceneSimulator(Scenario scenario)
     : scenario_(std::move(scenario)),
-      ball_(scenario_.ball, scenario_.physics, scenario_.kicks, horizon(scenario_)),
       robot_(scenario_.robot, horizon(scenario_), scenario_.physics.gravity_mps2),
       camera_(scenario_.camera.intrinsics, scenario_.camera.distortion),
-      kicker_camera_(scenario_.kicker_camera_pose()) {}
+      kicker_camera_(scenario_.kicker_camera_pose()) {
+  balls_.emplace_back(scenario_.ball, scenario_.physics, scenario_.kicks, horizon(scenario_));
+  for (const OtherBall& b : scenario_.other_balls)
+    balls_.emplace_back(b.ball, scenario_.physics, b.kicks, horizon(scenario_));
+}
+
+const BallSpec& SceneSimulator::ball_spec(int index) const {
+  return index == 0 ? scenario_.ball : scenario_.other_balls.at(static_cast<std::size_t>(index - 1)).ball;
+}
+
+const std::vector<Kick>& SceneSimulator::ball_kicks(int index) const {
+  return index == 0 ? scenario_.kicks : scenario_.other_balls.at(static_cast<std::size_t>(index - 1)).kicks;
+}
 
 geometry::Pose3 SceneSimulator::camera_pose(TimeNs t) const {
   const RobotTruth r = robot_.truth(t);

@@ -61,6 +61,15 @@ TEST(Dataset, WrittenLinesReadBackExactly) {
   EXPECT_EQ(imu[0].gyro_radps.y(), i.gyro_radps.y());
   EXPECT_EQ(ds::imu_line(imu[0]), ds::imu_line(i));
   EXPECT_EQ(ds::read_ball_truth(d.string())[0].velocity_mps.z(), 5.66);
+  // A second ball in flight at once is ball1; a gap (no ball2) ends the count.
+  EXPECT_EQ(ds::ball_truth_count(d.string()), 1);
+  fs::create_directories(d / "ball1");
+  fs::create_directories(d / "ball3");
+  std::ofstream(d / ds::ball_truth_file(1)) << ds::kBallTruthHeader << "\n" << ds::ball_line(b) << "\n";
+  std::ofstream(d / ds::ball_truth_file(3)) << ds::kBallTruthHeader << "\n" << ds::ball_line(b) << "\n";
+  EXPECT_EQ(ds::ball_truth_count(d.string()), 2);
+  EXPECT_EQ(ds::read_ball_truth(d.string(), 1).size(), 1u);
+  EXPECT_EQ(ds::ball_truth_file(0), ds::kBallTruth);
   EXPECT_EQ(ds::read_robot_truth(d.string())[0].theta_rad, r.theta_rad);
   EXPECT_EQ(ds::epoch(d.string()), 1700000000000000000LL);
   EXPECT_EQ(ds::imu_line(i).find("9.81"), ds::imu_line(i).size() - 4);  // short where short reads back

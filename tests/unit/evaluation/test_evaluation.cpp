@@ -161,6 +161,62 @@ TEST(FlightEvaluator, ErrorsByFrameAndConfirmStamp) {
   EXPECT_NEAR((r.true_landing - true_landing()).norm(), 0.0, 0.05);
 }
 
+TEST(FlightEvaluator, TwoBallsInFlightEachFollowedAndNotFalseForTheOther) {
+  // GIVEN two balls kicked 0.3 s apart (the second 2 m to the side), a track on each from the 5th frame after
+  // its kick, and a third confirmed track near neither ball.
+  FlightEvaluator ev(1.0, kR);
+  const TimeNs second_kick_delay = 300'000'000;
+  const Eigen::Vector3d side(0.0, 2.0, 0.0);
+  const auto second_at = [&](TimeNs t) {
+    BallTruth b = truth_at(t - second_kick_delay);
+    b.stamp = t;
+    b.position += side;
+    return b;
+  };
+  TimeNs next = 0;
+  for (int k = 0; k < 75; ++k) {
+    const TimeNs stamp = frame_stamp(k);
+    for (; next <= stamp + 5'000'000; next += 5'000'000) {
+      const BallTruth a = truth_at(next), b = second_at(next);
+      ev.add_truth({a.stamp, a.position, a.velocity, ball_in_flight(a, kR)}, 0);
+      ev.add_truth({b.stamp, b.position, b.velocity, ball_in_flight(b, kR)}, 1);
+    }
+    std::vector<TrackSample> tracks;
+    const auto add = [&](std::uint32_t id, const Eigen::Vector3d& p, const Eigen::Vector2d& impact) {
+      TrackSample s;
+      s.id = id;
+      s.confirmed = true;
+      s.position = p;
+      s.has_impact = true;
+      s.impact = impact;
+      tracks.push_back(s);
+    };
+    if (stamp > kKick + from_seconds(5 / 30.0) && ball_in_flight(truth_at(stamp), kR))
+      add(1, truth_at(stamp).position, true_landing() + Eigen::Vector2d(0.05, 0));
+    if (stamp > kKick + second_kick_delay + from_seconds(5 / 30.0) && ball_in_flight(second_at(stamp), kR))
+      add(2, second_at(stamp).position, true_landing() + side.head<2>() + Eigen::Vector2d(0, 0.03));
+    if (k == 20) add(3, Eigen::Vector3d(-8.0, -5.0, 1.0), Eigen::Vector2d(-9.0, -5.0));
+    ev.add_frame(stamp, tracks);
+  }
+  // WHEN both have landed THEN the flights come in kick order, each with its ball's track and errors, and
+  // only the third track is false (for both flights, which it overlapped).
+  const auto r = ev.results();
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r[0].ball, 0);
+  EXPECT_EQ(r[1].ball, 1);
+  ASSERT_TRUE(r[0].track_id && r[1].track_id);
+  EXPECT_EQ(*r[0].track_id, 1u);
+  EXPECT_EQ(*r[1].track_id, 2u);
+  EXPECT_NEAR(*r[0].error_last_frame, 0.05, 1e-9);
+  EXPECT_NEAR(*r[1].error_last_frame, 0.03, 1e-9);
+  EXPECT_NEAR(r[1].true_landing.y(), true_landing().y() + 2.0, 0.02);
+  EXPECT_EQ(r[0].false_tracks, std::vector<std::uint32_t>{3});
+  EXPECT_EQ(r[1].false_tracks, std::vector<std::uint32_t>{3});
+  // The table names the ball of each flight.
+  const std::string table = ev.report();
+  EXPECT_NE(table.find("flight  ball  kick"), std::string::npos) << table;
+}
+
 // A run of 60 frames: ball track 1 from the 8th frame after the kick, false track 2 (3 m away) for 10
 // frames, candidates on the ball from the 2nd frame after the kick.
 RunResult synthetic_run() {
@@ -178,7 +234,7 @@ RunResult synthetic_run() {
     const bool flying = ball_in_flight(truth_at(f.stamp), kR);
     if (after >= 2 && flying) {
       f.true_ball_px = Eigen::Vector2d(320, 240);
-      f.candidates.push_back({320.5, 240.2, 6.0, 0.9, true});
+      f.candidates.push_back({320.5, 240.2, 6.0, 0.9, true, 0});
     }
     f.candidates.push_back({100, 50, 8.0, 0.5, false});
     if (after >= 8 && flying)

@@ -172,3 +172,52 @@ TEST(DatasetExport, WritesTheDatasetLayout) {
   EXPECT_EQ(img.rows, 480);
   std::filesystem::remove_all(dir);
 }
+
+TEST(Scene, TwoBallsInFlightRenderedAndExported) {
+  // GIVEN the shipped two-ball scenario.
+  const sc::SceneSimulator sim(sc::load_scenario(scenario_path("two_balls")));
+  ASSERT_EQ(sim.ball_count(), 2);
+  ASSERT_EQ(sim.ball_kicks(1).size(), 1u);
+  // WHEN both are in flight (0.8 s) THEN they are apart, and the renderer draws both as balls in the image.
+  const msl::TimeNs t = 800'000'000;
+  EXPECT_EQ(sim.ball(t, 0).phase, sc::BallState::Phase::kFlight);
+  EXPECT_EQ(sim.ball(t, 1).phase, sc::BallState::Phase::kFlight);
+  EXPECT_GT((sim.ball(t, 0).position_m - sim.ball(t, 1).position_m).norm(), 1.0);
+  const auto frame = sc::Renderer(sim).render_frame(24);
+  int balls_in_view = 0;
+  for (const auto& s : frame.spheres) balls_in_view += s.is_ball && s.inside_image;
+  EXPECT_EQ(balls_in_view, 2);
+  // AND the dataset export writes each ball's truth (ball0, ball1) on the IMU clock.
+  const auto dir = std::filesystem::temp_directory_path() / "msl_scene_two_balls_test";
+  std::filesystem::remove_all(dir);
+  sc::export_dataset(sim, dir.string(), 0.1, 1'000'000'000);
+  for (const char* f : {"ball0/data.csv", "ball1/data.csv"}) {
+    std::ifstream csv(dir / f);
+    std::string line;
+    int rows = -1;
+    while (std::getline(csv, line)) ++rows;
+    EXPECT_EQ(rows, 20) << f;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "ball2"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Scenario, OtherBallsTakeTheFirstBallsRadius) {
+  const auto s = sc::load_scenario_string(
+      "ball: {radius_m: 0.12}\nother_balls:\n  - {initial_position_m: [1, 2, 0.12], kicks: [{time_s: 0.5, "
+      "position_m: [1, 2, 0.12], velocity_mps: [0, 0, 3]}, {time_s: 0.2, position_m: [1, 2, 0.12], "
+      "velocity_mps: [0, 0, 2]}]}\n",
+      "t.yaml");
+  ASSERT_EQ(s.other_balls.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.other_balls[0].ball.radius_m, 0.12);
+  ASSERT_EQ(s.other_balls[0].kicks.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.other_balls[0].kicks[0].time_s, 0.2);  // sorted
+  try {
+    sc::load_scenario_string("other_balls:\n  - {radius_m: 0.2}\n", "t.yaml");
+    FAIL() << "a second radius accepted";
+  } catch (const sc::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.yaml:2: key 'other_balls[0].radius_m'"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(sc::load_scenario_string("other_balls:\n  - {colour: [1, 2, 3]}\n", "t"), sc::ScenarioError);
+}

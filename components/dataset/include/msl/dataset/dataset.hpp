@@ -75,8 +75,13 @@ std::string image_folder(const std::string& root);
 /// joints0 / imu0 samples, strictly increasing stamps; empty when the file does not exist.
 std::vector<JointRow> read_joints(const std::string& root);
 std::vector<ImuRow> read_imu(const std::string& root);
+/// ball<index>/data.csv: the ground truth of ball `index` (ball0 the first; more balls in flight at once
+/// are ball1, ball2, ...).
+std::string ball_truth_file(int index);
+/// Number of balls with ground truth: ball0, ball1, ... up to the first missing one.
+int ball_truth_count(const std::string& root);
 /// Ground truth, increasing stamps (repeated stamps dropped); empty when the file does not exist.
-std::vector<BallRow> read_ball_truth(const std::string& root);
+std::vector<BallRow> read_ball_truth(const std::string& root, int ball = 0);
 std::vector<RobotRow> read_robot_truth(const std::string& root);
 /// Dataset time that a replay puts at its time zero: the first image, else the first joint or IMU sample.
 std::optional<TimeNs> epoch(const std::string& root);

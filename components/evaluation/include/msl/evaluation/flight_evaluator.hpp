@@ -1,7 +1,8 @@
 // Judges published ball tracks against ground truth, flight by flight: when a track confirmed, how far its
 // predicted landing point was from the true one N frames after the kick and on the last frame before impact,
-// and which other tracks confirmed meanwhile (false positives). DDS-free; used by msl_sim_report and
-// msl-eval.
+// and which other tracks confirmed meanwhile (false positives). Several balls may fly at once: each has its
+// own truth and flights, and a track that follows one ball is not false for another. DDS-free; used by
+// msl_sim_report and msl-eval.
 #pragma once
 
 #include <Eigen/Core>
@@ -35,6 +36,7 @@ struct TrackSample {
 
 /// Outcome of one flight (kick to first floor contact).
 struct FlightResult {
+  int ball = 0;  ///< which ball (ball0, ball1, ... of the truth)
   TimeNs kick = 0;
   TimeNs landing = 0;
   Eigen::Vector2d true_landing = Eigen::Vector2d::Zero();
@@ -67,18 +69,20 @@ class FlightEvaluator {
   /// Radius around the true ball within which a confirmed track counts as the ball's [m].
   explicit FlightEvaluator(double match_radius_m = 1.0, double ball_radius_m = 0.11)
       : match_radius_m_(match_radius_m), ball_radius_m_(ball_radius_m) {}
-  void add_truth(const TruthSample& s);
+  /// The next truth sample of ball `ball` (0, 1, ...); older or repeated stamps are ignored.
+  void add_truth(const TruthSample& s, int ball = 0);
   /// One frame of tracks, stamped with the image time.
   void add_frame(TimeNs stamp, const std::vector<TrackSample>& tracks);
-  /// Flights that ended (landed) so far, plus the one in progress if `include_open`.
+  /// Flights that ended (landed) so far, plus those in progress if `include_open`; every ball's, in kick
+  /// order.
   std::vector<FlightResult> results(bool include_open = false) const;
   /// A human-readable table of results().
   std::string report(bool include_open = true) const;
   std::uint64_t frames() const { return frames_; }
   /// Radius a confirmed track must come within to count as the ball [m].
   double match_radius_m() const { return match_radius_m_; }
-  /// True ball position at t, linearly interpolated; none outside the truth received so far.
-  std::optional<TruthSample> truth_at(TimeNs t) const;
+  /// True position of ball `ball` at t, linearly interpolated; none outside the truth received so far.
+  std::optional<TruthSample> truth_at(TimeNs t, int ball = 0) const;
 
  private:
   struct Flight {
@@ -92,11 +96,17 @@ class FlightEvaluator {
     double max_height_m = 0.0;
   };
 
+  struct Ball {
+    std::vector<TruthSample> truth;
+    std::vector<Flight> flights;
+  };
+  /// Every ball's flights in kick order (ties: lower ball first).
+  std::vector<const Flight*> flights_in_kick_order() const;
+
   double match_radius_m_;
   double ball_radius_m_;
-  std::vector<TruthSample> truth_;
-  std::vector<Flight> flights_;
-  std::vector<std::uint32_t> ball_tracks_;
+  std::vector<Ball> balls_;
+  std::vector<std::uint32_t> ball_tracks_;  // tracks that followed a ball (any ball)
   std::uint64_t frames_ = 0;
 };
 

@@ -67,7 +67,8 @@ struct RobotTruth {
   geometry::PlanarPose pose;
 };
 /// ball0 / robot0 of a dataset folder (none: empty); throw DatasetError.
-std::vector<BallTruth> load_ball_truth(const std::string& root);
+/// Ground truth of ball `ball` (ball<N>/data.csv); empty when the dataset has none.
+std::vector<BallTruth> load_ball_truth(const std::string& root, int ball = 0);
 std::vector<RobotTruth> load_robot_truth(const std::string& root);
 /// The kicker (upper-body) joint angle of joints0 [ns, rad].
 struct KickerSample {
@@ -90,7 +91,8 @@ std::optional<BallTruth> interpolate_truth(const std::vector<BallTruth>& truth, 
 struct CandidateRecord {
   double u_px = 0.0, v_px = 0.0, radius_px = 0.0;
   double score = 0.0;
-  bool ball = false;  ///< within the match distance of the true ball's projection
+  bool ball = false;    ///< within the match distance of a true ball's projection
+  int ball_index = -1;  ///< which ball (0: ball0, ...); -1: none
 };
 
 /// Everything that happened in one camera frame.
@@ -123,7 +125,8 @@ struct OfflineConfig {
 struct RunResult {
   DatasetInfo info;
   std::vector<FrameRecord> frames;
-  std::vector<BallTruth> ball_truth;
+  std::vector<BallTruth> ball_truth;                     ///< ball0
+  std::vector<std::vector<BallTruth>> other_ball_truth;  ///< ball1, ball2, ...: balls in flight at once
   std::vector<RobotTruth> robot_truth;
   trajectory_estimator::ManagerCounters estimator;
   std::vector<trajectory_estimator::TrackEvent> events;  ///< every track's lifecycle, in frame order

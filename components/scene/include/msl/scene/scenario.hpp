@@ -150,6 +150,13 @@ struct Distractor {
   bool moving() const { return frequency_hz > 0.0 && amplitude_m.squaredNorm() > 0.0; }
 };
 
+/// A further ball in the scene (two balls in flight at once): the first ball's radius and physics, its own
+/// colour, rest position and kicks.
+struct OtherBall {
+  BallSpec ball;
+  std::vector<Kick> kicks;  ///< sorted by time
+};
+
 /// A whole scenario.
 struct Scenario {
   std::string name = "unnamed";
@@ -157,7 +164,8 @@ struct Scenario {
   double duration_s = 3.0;
   FieldSpec field;
   BallSpec ball;
-  std::vector<Kick> kicks;  ///< sorted by time
+  std::vector<Kick> kicks;             ///< sorted by time
+  std::vector<OtherBall> other_balls;  ///< balls 1, 2, ... (`ball` and `kicks` are ball 0)
   PhysicsSpec physics;
   RobotMotionSpec robot;
   CameraSpec camera;

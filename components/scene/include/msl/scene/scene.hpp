@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include "msl/common/time.hpp"
 #include "msl/geometry/camera_model.hpp"
@@ -34,8 +35,15 @@ class SceneSimulator {
   explicit SceneSimulator(Scenario scenario);
 
   const Scenario& scenario() const { return scenario_; }
-  /// Ball centre state (world) at t.
-  BallState ball(TimeNs t) const { return ball_.state(t); }
+  /// Ball centre state (world) at t: ball 0 (`ball`, `kicks`) or one of `other_balls` (1, 2, ...).
+  BallState ball(TimeNs t, int index = 0) const {
+    return balls_.at(static_cast<std::size_t>(index)).state(t);
+  }
+  int ball_count() const { return static_cast<int>(balls_.size()); }
+  /// Radius, colour and rest position of ball `index`.
+  const BallSpec& ball_spec(int index = 0) const;
+  /// Kicks of ball `index`, sorted by time.
+  const std::vector<Kick>& ball_kicks(int index = 0) const;
   /// Robot pose, speeds, wheel angles and kicker angle at t.
   RobotTruth robot(TimeNs t) const { return robot_.truth(t); }
   /// Ideal IMU (base_link) at t.
@@ -56,7 +64,7 @@ class SceneSimulator {
 
  private:
   Scenario scenario_;
-  BallSimulator ball_;
+  std::vector<BallSimulator> balls_;
   RobotMotion robot_;
   geometry::PinholeCamera camera_;
   geometry::Pose3 kicker_camera_;
