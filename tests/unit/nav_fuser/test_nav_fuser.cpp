@@ -253,6 +253,53 @@ TEST(NavFuserInput, PersistentTimeJumpStartsANewTimeline) {
 // WHEN the camera pose is looked up at image stamps (between IMU samples)
 // THEN it matches the true camera pose (eq. 1-2) within the pose accuracy, and the history covers the last 2
 // s.
+// GIVEN a robot spinning up in place to 1.2 rad/s in 0.25 s and down again (the turning keeper), exact joints
+// and gyro at 200 Hz, continuous encoders. The wheel increments give the mean yaw rate over each interval,
+// which is the rate at its middle: fused at the interval's end it lags the gyro by 2.5 ms, and the heading
+// ended 2.7 mrad behind the truth (turning_keeper). THEN the heading follows the truth within 0.1 mrad
+// through the spin and after it.
+TEST(NavFuserTiming, WheelRatesFusedAtTheirIntervalMiddle) {
+  NavFuserParams params;
+  params.wheels.encoder_ticks_per_rev = 0;
+  params.wheels.angle_noise_rad = 1e-6;
+  const double peak = 1.2, ramp_s = 0.25, hold_s = 0.5;
+  const auto omega = [&](double t) {
+    if (t < 0.2) return 0.0;
+    t -= 0.2;
+    if (t < ramp_s) return peak * t / ramp_s;
+    if (t < ramp_s + hold_s) return peak;
+    if (t < 2 * ramp_s + hold_s) return peak * (2 * ramp_s + hold_s - t) / ramp_s;
+    return 0.0;
+  };
+  // Heading: the integral of the piecewise-linear rate, exact by the trapezoid rule on a 0.1 ms grid.
+  const auto heading = [&](double t) {
+    double th = 0.0;
+    const double h = 1e-4;
+    for (double s = 0.0; s + h <= t + 1e-12; s += h) th += 0.5 * h * (omega(s) + omega(s + h));
+    return th;
+  };
+  NavFuser fuser(params);
+  const double half_track = params.wheels.separation_m / (2.0 * params.wheels.radius_m);
+  double max_error = 0.0, th = 0.0;
+  std::vector<NavOutput> out;
+  for (int k = 0; k <= 300; ++k) {  // 1.5 s at 200 Hz
+    const double t = k * 0.005;
+    if (k > 0) th += heading(t) - heading(t - 0.005);
+    const TimeNs stamp = from_seconds(t);
+    fuser.add_joints({stamp, -th * half_track, th * half_track, 0.0});
+    fuser.add_imu({stamp, Eigen::Vector3d(0, 0, omega(t)), Eigen::Vector3d(0, 0, 9.81)});
+    out.clear();
+    fuser.process(&out);
+    for (const NavOutput& o : out) {
+      const double truth = heading(to_seconds(o.stamp));
+      max_error = std::max(max_error, std::abs(wrap_angle(o.state(kTheta) - truth)));
+    }
+  }
+  std::printf("spin to %.1f rad/s: max heading error %.4f mrad\n", peak, max_error * 1e3);
+  EXPECT_GT(heading(1.5), 0.8);
+  EXPECT_LT(max_error, 1e-4);
+}
+
 TEST(NavFuserCamera, CameraPoseAtImageStamps) {
   const robot_sim::DriveProfile profile = robot_sim::example_drive_profile();
   const robot_sim::SensorParams sensors = noisy_sensors(8);

@@ -71,11 +71,14 @@ class NavFuser {
 
  private:
   enum Stream : int { kJointStream = 0, kImuStream = 1 };
+  // What a queued item fuses; at equal stamps in this order, so the output at a stamp includes them all.
+  enum class Kind : int { kWheelOdometry = 0, kJoints = 1, kImu = 2 };
   struct Pending {
     TimeNs stamp;
-    Stream stream;
+    Kind kind;
     JointSample joints;
     ImuSample imu;
+    WheelOdometry odometry;
   };
 
   InputStatus admit(TimeNs stamp, Stream stream);
@@ -84,6 +87,7 @@ class NavFuser {
   void ensure_initialized(TimeNs stamp);
   void predict_to(TimeNs stamp);
   void fuse_joints(const JointSample& s);
+  void fuse_wheel_odometry(TimeNs stamp, const WheelOdometry& odometry);
   bool fuse_imu(const ImuSample& s, NavOutput* output);
   double kicker_at(TimeNs stamp) const;
   void start_timeline(TimeNs stamp);
@@ -97,10 +101,11 @@ class NavFuser {
   bool have_newest_ = false;
   TimeNs newest_stamp_ = 0;
   std::array<bool, 2> have_last_{false, false};
-  std::array<TimeNs, 2> last_stamp_{0, 0};   // last admitted stamp per stream
-  std::array<int, 2> jump_count_{0, 0};      // consecutive time jumps (or stale samples) per stream
-  std::optional<JointSample> prev_joints_;   // odometry anchor
-  std::optional<JointSample> prev2_joints_;  // for the kicker rate
+  std::array<TimeNs, 2> last_stamp_{0, 0};      // last admitted stamp per stream
+  std::array<int, 2> jump_count_{0, 0};         // consecutive time jumps (or stale samples) per stream
+  std::optional<JointSample> odometry_anchor_;  // last admitted joint sample: start of the next interval
+  std::optional<JointSample> prev_joints_;      // last fused: the kicker angle
+  std::optional<JointSample> prev2_joints_;     // for the kicker rate
   std::optional<TimeNs> last_imu_stamp_;
   int wheel_rejections_in_row_ = 0;
   int gyro_rejections_in_row_ = 0;

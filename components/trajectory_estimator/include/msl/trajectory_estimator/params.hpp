@@ -36,9 +36,10 @@ struct MeasurementParams {
   /// +-1 ms uniform is 0.58 ms). A ball moving across the view, or a camera turning, moves that much further:
   /// added to R as (dh/dp v)^2 sigma^2 for the ball and (yaw rate sigma)^2 on the azimuth [s]
   double stamp_sigma_s = 0.0006;
-  /// 1-sigma of the camera heading's timing in the pose history: a fuser integrating 100-200 Hz rates lags or
-  /// leads by up to half a sample period while the yaw rate changes. Added on the azimuth as
-  /// (yaw rate sigma)^2 with the stamp term [s]
+  /// 1-sigma of the camera heading's timing in the pose history: a pose source that fuses 100-200 Hz wheel
+  /// rates at the end of their interval lags by half a sample period while the yaw rate changes (our nav
+  /// fuser fuses them at the middle; a robot's own odometry may not), and sensor drivers stamp late. Added
+  /// on the azimuth as (yaw rate sigma)^2 with the stamp term [s]
   double pose_timing_sigma_s = 0.0025;
   double min_radius_px = 1.0;    ///< candidates with a smaller apparent radius are rejected [px]
   double max_radius_px = 200.0;  ///< candidates with a larger apparent radius are rejected [px]
