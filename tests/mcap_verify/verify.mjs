@@ -122,10 +122,8 @@ const decoderFor = (channelId) => {
   const text = new TextDecoder().decode(schema.data);
   if (schema.name !== channel.schemaName && !/^[a-z0-9_]+\/msg\/[A-Za-z0-9_]+$/.test(schema.name))
     fail(`schema name ${schema.name} is not pkg/msg/Type`);
-  // rosbag2 names dependencies "MSG: pkg/msg/Type" while .msg fields say "pkg/Type"; @foxglove/rosmsg matches
-  // qualified names literally, so the delimiter lines are rewritten to the field form first.
-  const fieldForm = text.replace(/^MSG: ([^/\s]+)\/msg\/([^\s]+)/gm, "MSG: $1/$2");
-  d = new MessageReader(parse(fieldForm, { ros2: true }));
+  // Parsed exactly as written: @foxglove/rosmsg matches the "MSG:" names to the field types literally.
+  d = new MessageReader(parse(text, { ros2: true }));
   decoders.set(channelId, d);
   return d;
 };

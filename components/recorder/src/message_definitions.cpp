@@ -1,5 +1,6 @@
 #include "msl/recorder/message_definitions.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <functional>
@@ -393,31 +394,33 @@ std::optional<std::string> MessageDefinitions::ros2msg(const std::string& ros_ty
     if (missing) *missing = ros_type;
     return std::nullopt;
   }
-  std::string text = root->second;
+  // As rosbag2 writes it (rosbag2_cpp LocalMessageDefinitionSource): each type's dependencies in sorted
+  // order, depth first, each once, after "\n", 80 '=' and "MSG: pkg/Type", the name as the fields write it.
+  const auto field_form = [](const std::string& type) {
+    const auto first = type.find('/'), second = type.rfind('/');
+    return first == second ? type : type.substr(0, first) + type.substr(second);
+  };
   std::set<std::string> done{ros_type};
-  std::vector<std::string> order;
   bool ok = true;
-  // Depth-first, each dependency once, in order of first reference.
-  std::function<void(const std::string&)> visit = [&](const std::string& type) {
-    const std::string pkg = type.substr(0, type.find('/'));
-    for (const auto& dep : msg_dependencies(msgs_.at(type), pkg)) {
+  std::function<std::string(const std::string&)> full_text = [&](const std::string& type) {
+    std::string text = msgs_.at(type);
+    std::vector<std::string> deps = msg_dependencies(text, type.substr(0, type.find('/')));
+    std::sort(deps.begin(), deps.end(),
+              [&](const std::string& a, const std::string& b) { return field_form(a) < field_form(b); });
+    for (const auto& dep : deps) {
       if (!ok || done.count(dep)) continue;
       if (!msgs_.count(dep)) {
         if (missing) *missing = dep;
         ok = false;
-        return;
+        break;
       }
       done.insert(dep);
-      order.push_back(dep);
-      visit(dep);
+      text += "\n" + std::string(80, '=') + "\nMSG: " + field_form(dep) + "\n" + full_text(dep);
     }
+    return text;
   };
-  visit(ros_type);
+  std::string text = full_text(ros_type);
   if (!ok) return std::nullopt;
-  for (const auto& dep : order) {
-    if (!text.empty() && text.back() != '\n') text += '\n';
-    text += std::string(80, '=') + "\nMSG: " + dep + "\n" + msgs_.at(dep);
-  }
   return text;
 }
 

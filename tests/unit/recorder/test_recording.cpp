@@ -151,9 +151,15 @@ TEST(MessageDefinitions, Ros2msgAppendsEachDependencyOnceAfterTheDelimiter) {
     const auto b = p + delim.size();
     deps.push_back(text.substr(b, text.find('\n', b) - b));
   }
-  EXPECT_EQ(deps, (std::vector<std::string>{"std_msgs/msg/Header", "builtin_interfaces/msg/Time",
-                                            "geometry_msgs/msg/Quaternion", "geometry_msgs/msg/Vector3"}));
+  // rosbag2's order (sorted per type, depth first) and names (as the fields write them).
+  EXPECT_EQ(deps, (std::vector<std::string>{"geometry_msgs/Quaternion", "geometry_msgs/Vector3",
+                                            "std_msgs/Header", "builtin_interfaces/Time"}));
   EXPECT_EQ(text.rfind("std_msgs/Header header\n", 0), 0u);  // the root definition comes first, undelimited
+  EXPECT_NE(text.find("\n\n" + delim + "std_msgs/Header\n"),
+            std::string::npos);  // "\n" before each delimiter
+  // A bare field type is resolved in the type's own package and named so.
+  const auto array = *MessageDefinitions::builtin().ros2msg("msl_msgs/msg/BallCandidateArray");
+  EXPECT_NE(array.find(delim + "msl_msgs/BallCandidate\n"), std::string::npos) << array;
 }
 
 TEST(MessageDefinitions, MissingDependencyIsNamed) {

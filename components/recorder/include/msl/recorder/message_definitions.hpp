@@ -1,5 +1,6 @@
 // ROS 2 message definitions in `ros2msg` form (rosbag2's MCAP schema encoding): the .msg text of a type
-// followed by every type it depends on, each after a line of 80 '=' and "MSG: pkg/msg/Type". The texts come
+// followed by every type it depends on, each after a line of 80 '=' and "MSG: pkg/Type" (the name as the
+// fields write it, as rosbag2 does; readers such as @foxglove/rosmsg match it literally). The texts come
 // from our IDL (idl/<pkg>/msg/*.idl, converted field for field: ROS types, array forms, constants, defaults)
 // and, for msl_msgs, from its .msg files; the build generates the built-in table from them. DDS-free.
 #pragma once
@@ -35,8 +36,9 @@ class MessageDefinitions {
   bool contains(const std::string& ros_type) const { return msgs_.count(ros_type) > 0; }
   const std::map<std::string, std::string>& all() const { return msgs_; }
 
-  /// The complete ros2msg definition of `ros_type`; std::nullopt when it or a dependency is unknown (the
-  /// first unknown one in `*missing`).
+  /// The complete ros2msg definition of `ros_type` as rosbag2 writes it: each type's dependencies in sorted
+  /// order, depth first, each once; std::nullopt when it or a dependency is unknown (the first unknown one in
+  /// `*missing`).
   std::optional<std::string> ros2msg(const std::string& ros_type, std::string* missing = nullptr) const;
 
  private:
