@@ -56,7 +56,7 @@ endif()
 # Install on the robot PC: the executables, config/ (components, deployments, scenarios, robots), the IDL and
 # the msl_msgs ROS 2 package, and the systemd unit msl-launch@.service. `cpack` in a build tree makes the .deb.
 include(GNUInstallDirs)
-set(msl_programs msl-launch msl-eval msl-export msl_landing_crlb msl_camera_driver msl_ball_detector msl_nav_fuser
+set(msl_programs msl-launch msl-keystore msl-eval msl-export msl_landing_crlb msl_camera_driver msl_ball_detector msl_nav_fuser
                  msl_trajectory_estimator msl_recorder msl_player msl_robot_sim msl_sim_report msl_scene_export
                  msl_probe_pub msl_probe_sub)
 foreach(program ${msl_programs})

@@ -3,6 +3,7 @@ add_library(msl_common_core INTERFACE)
 target_include_directories(msl_common_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
 target_link_libraries(msl_common_core INTERFACE Eigen3::Eigen)
 
+add_subdirectory(security)
 if(MSL_WITH_DDS)
   add_subdirectory(common)
 endif()

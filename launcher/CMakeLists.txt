@@ -14,6 +14,8 @@ target_link_libraries(msl_launch_posix PUBLIC msl_launch_core Threads::Threads)
 if(MSL_WITH_DDS)
   add_executable(msl-launch node/main.cpp node/health_monitor.cpp)
   target_link_libraries(msl-launch PRIVATE msl_launch_posix msl_runtime)
+  add_executable(msl-keystore node/keystore_main.cpp)
+  target_link_libraries(msl-keystore PRIVATE msl_launch_core msl_runtime msl_security)
   target_compile_definitions(msl-launch PRIVATE
     MSL_DEPLOYMENTS_DIR="${PROJECT_SOURCE_DIR}/config/deployments"
     MSL_BUILD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

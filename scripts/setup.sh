@@ -12,7 +12,7 @@ flavour=${1:-release}
 packages=(
   cmake ninja-build g++ ccache pkg-config git
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
-  libeigen3-dev libopencv-dev libceres-dev libyaml-cpp-dev
+  libeigen3-dev libopencv-dev libceres-dev libyaml-cpp-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   procps iproute2
   cyclonedds-dev cyclonedds-tools zlib1g-dev libzstd-dev liblz4-dev

@@ -6,7 +6,7 @@ target_link_libraries(msl_params PUBLIC yaml-cpp)
 # The DDS runtime every node links: participant, QoS, typed endpoints, parameters, signals, diagnostics.
 add_library(msl_runtime STATIC src/node.cpp src/topics.cpp src/signals.cpp src/log.cpp src/ros_time.cpp)
 target_include_directories(msl_runtime PUBLIC include)
-target_link_libraries(msl_runtime PUBLIC msl_params msl_common_core msl_msgs_all fastrtps Threads::Threads)
+target_link_libraries(msl_runtime PUBLIC msl_params msl_security msl_common_core msl_msgs_all fastrtps Threads::Threads)
 
 # A real two-process demo and the transport probe used by tests and the latency benchmark.
 add_executable(msl_probe_pub node/probe_pub.cpp)

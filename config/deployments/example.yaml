@@ -15,6 +15,11 @@ name: example                  # required; letters, digits, _ and -
 namespace: /example            # ROS namespace of every process ("" or absent = none)
 domain_id: ${DOMAIN:-0}        # DDS domain of every process (0-232); absent = ROS_DOMAIN_ID, else 0
 # dds_profile: ../dds/profile.xml  # Fast DDS XML profile -> FASTRTPS_DEFAULT_PROFILES_FILE (and node.transport=profile)
+# security:                    # DDS Security, SROS2 style: ROS_SECURITY_ENABLE/_KEYSTORE/_STRATEGY for every process
+#   keystore: ../keystore      # made by `msl-keystore enclaves KEYSTORE THIS_FILE` (one enclave per node:
+#                              # /<namespace>/<node name>, allowed only its own topics)
+#   strategy: Enforce          # Enforce: no start without valid files (exit 2); Permissive: warn, run unsecured
+#   enable: true               # default when the section is given
 environment:                   # added to every process's environment
   MSL_EXAMPLE: "1"
 log_dir: ${LOG_DIR:-/tmp/msl/log/example}  # <process>.log, msl-launch.log, status.txt; default ~/.msl/log/<name>

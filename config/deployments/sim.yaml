@@ -18,6 +18,14 @@ variables:
   # Camera images are recorded only when asked: --set RECORD_EXCLUDE= (empty) keeps them, for replay.yaml.
   RECORD_EXCLUDE: /camera/image_raw
   ROBOT_FILE: /tmp/msl/sim-${LAUNCH_TIME_NS}-robot.yaml
+  # DDS Security (SROS2 keystore): msl-keystore enclaves KEYSTORE sim.yaml, then --set SECURITY=true.
+  SECURITY: "false"
+  KEYSTORE: /tmp/msl/keystore
+  SECURITY_STRATEGY: Enforce
+security:
+  enable: ${SECURITY}
+  keystore: ${KEYSTORE}
+  strategy: ${SECURITY_STRATEGY}
 
 processes:
   # The simulated robot as a robot description (config/robots form): the production nodes read no scenarios.

@@ -18,6 +18,14 @@ HealthMonitor::HealthMonitor(const Deployment& d, Callback callback) : callback_
   options.ns = d.ns;
   options.domain_id = d.domain_id;
   options.transport = d.dds_profile.empty() ? "default" : "profile";
+  if (d.security.enabled) {
+    security::Settings s;
+    s.enabled = true;
+    s.keystore = d.security.keystore;
+    s.strategy =
+        d.security.strategy == "Enforce" ? security::Strategy::kEnforce : security::Strategy::kPermissive;
+    options.security = s;
+  }
   node_ = std::make_unique<runtime::Node>(options);
   node_->create_subscription<diagnostic_msgs::msg::DiagnosticArrayPubSubType>(
       topics::kDiagnostics,

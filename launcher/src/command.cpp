@@ -26,6 +26,11 @@ Command build_command(const Deployment& d, const ProcessSpec& p) {
 
   c.env["ROS_DOMAIN_ID"] = std::to_string(d.domain_id);
   if (!d.dds_profile.empty()) c.env["FASTRTPS_DEFAULT_PROFILES_FILE"] = d.dds_profile;
+  if (d.security.enabled) {
+    c.env["ROS_SECURITY_ENABLE"] = "true";
+    c.env["ROS_SECURITY_KEYSTORE"] = d.security.keystore;
+    c.env["ROS_SECURITY_STRATEGY"] = d.security.strategy;
+  }
   for (const auto& [k, v] : d.env) c.env[k] = v;
   for (const auto& [k, v] : p.env) c.env[k] = v;
   c.working_dir = p.working_dir;

@@ -18,8 +18,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kGlobalKeys = {"name",        "namespace", "domain_id", "dds_profile",
-                                              "environment", "log_dir",   "variables", "processes"};
+const std::vector<std::string> kGlobalKeys = {"name",        "namespace",   "domain_id",
+                                              "dds_profile", "environment", "log_dir",
+                                              "variables",   "processes",   "security"};
+const std::vector<std::string> kSecurityKeys = {"enable", "keystore", "strategy"};
 const std::vector<std::string> kOverridableKeys = {"name", "namespace", "domain_id", "dds_profile",
                                                    "log_dir"};
 const std::vector<std::string> kProcessKeys = {
@@ -604,6 +606,32 @@ LoadResult parse_deployment(const std::string& yaml, const std::string& source, 
   }
   if (d.key_lines.count("environment"))
     d.env = p.env_map(root["environment"], d.key_lines.at("environment"), "environment");
+  if (d.key_lines.count("security")) {
+    const int line = d.key_lines.at("security");
+    const YAML::Node n = root["security"];
+    d.security.line = line;
+    if (!n.IsMap()) {
+      p.error(line, "security", "expected {keystore: DIR, strategy: Enforce|Permissive}");
+    } else {
+      const auto lines = p.keys(n, kSecurityKeys, "security");
+      d.security.enabled = true;
+      if (lines.count("enable"))
+        if (auto b = p.boolean(n["enable"], lines.at("enable"), "security.enable")) d.security.enabled = *b;
+      if (lines.count("keystore")) {
+        if (auto t = p.text(n["keystore"], lines.at("keystore"), "security.keystore"))
+          d.security.keystore = absolute_in(dir, *t);
+      } else if (d.security.enabled) {
+        p.error(line, "security.keystore", "missing (required): the keystore made by msl-keystore");
+      }
+      if (lines.count("strategy"))
+        if (auto t = p.text(n["strategy"], lines.at("strategy"), "security.strategy")) {
+          d.security.strategy = *t;
+          if (*t != "Enforce" && *t != "Permissive")
+            p.error(lines.at("strategy"), "security.strategy",
+                    "'" + *t + "': expected Enforce or Permissive");
+        }
+    }
+  }
 
   if (!d.key_lines.count("processes")) {
     p.error(1, "processes", "missing (required): the list of processes to start");

@@ -54,3 +54,6 @@ add_subdirectory(deployments)
 
 # The .deb: built, unpacked, its dataset.yaml run, its systemd unit verified.
 add_subdirectory(install)
+
+# DDS Security: a secured sim deployment against outsiders, bad keystores at start-up.
+add_subdirectory(security)

@@ -8,6 +8,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 #include <cstdlib>
+#include <ctime>
 #include <iostream>
 #include <stdexcept>
 
@@ -39,13 +40,43 @@ void apply(const Qos& q, EndpointQos& qos) {
 void apply_qos(const Qos& qos, dds::DataWriterQos* out) { apply(qos, *out); }
 void apply_qos(const Qos& qos, dds::DataReaderQos* out) { apply(qos, *out); }
 
+std::string enclave_of(const NodeOptions& o) {
+  return o.enclave.empty() ? qualified_name(o.ns, "/" + o.name) : o.enclave;
+}
+
+void resolve_security(NodeOptions* o) {
+  const security::Settings settings = o->security ? *o->security : security::settings_from_environment();
+  o->resolved_security = security::resolve(settings, enclave_of(*o), std::time(nullptr));
+  if (!o->resolved_security->warning.empty())
+    std::cerr << "[WARN] " << qualified_name(o->ns, "/" + o->name) << ": " << o->resolved_security->warning
+              << "\n";
+}
+
 dds::DomainParticipantQos participant_qos(const NodeOptions& o, const std::string& name) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
+  NodeOptions resolved = o;
+  if (!resolved.resolved_security) resolve_security(&resolved);
+  const security::Resolution& sec = *resolved.resolved_security;
   // ROS 2 (Humble) reads the security enclave from USER_DATA.
-  const std::string enclave = "enclave=/;";
+  const std::string enclave = "enclave=" + sec.enclave + ";";
   qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
+  if (sec.files) {
+    // The builtin plugins as rmw_fastrtps configures them from an SROS2 enclave.
+    const auto uri = [](const std::string& path) { return "file://" + path; };
+    auto& props = qos.properties().properties();
+    props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(sec.files->identity_ca));
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(sec.files->certificate));
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(sec.files->private_key));
+    props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca",
+                       uri(sec.files->permissions_ca));
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(sec.files->governance));
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(sec.files->permissions));
+    props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  }
   if (o.transport == "profile") return qos;  // FASTRTPS_DEFAULT_PROFILES_FILE decides
   // A participant that joins while the others are busy (a deployment starting, a respawn) can miss the
   // initial announcement burst and then waits for the next periodic one: 3 s by default, long enough to lose
@@ -95,6 +126,8 @@ void declare_node_options(params::ParameterSet& params, NodeOptions* o) {
       .range(1 << 16, 1 << 28);
   params.declare("node.diagnostics_period_s", &o->diagnostics_period_s, "/diagnostics heartbeat period [s]")
       .range(0.05, 60.0);
+  params.declare("node.enclave", &o->enclave,
+                 "DDS Security enclave in ROS_SECURITY_KEYSTORE (empty: /<namespace>/<node name>)");
 }
 
 std::optional<int> load_parameters(int argc, char** argv, params::ParameterSet& params, NodeOptions* options,
@@ -128,6 +161,7 @@ std::optional<int> load_parameters(int argc, char** argv, params::ParameterSet& 
     for (const auto& o : overrides) params.apply_override(o);
     params.check_required();
     if (finish) finish();
+    resolve_security(options);
   } catch (const params::ParameterError& e) {
     std::cerr << "configuration error: " << e.what() << "\n";
     return kConfigurationErrorExit;
@@ -157,12 +191,16 @@ std::uint64_t Diagnostics::counter(const std::string& key) const {
 
 Node::Node(NodeOptions options)
     : options_(std::move(options)), log_(qualified_name(options_.ns, options_.name)) {
+  if (!options_.resolved_security) resolve_security(&options_);
   auto* factory = dds::DomainParticipantFactory::get_instance();
   participant_ = factory->create_participant(
       options_.domain_id, participant_qos(options_, qualified_name(options_.ns, options_.name)));
-  if (!participant_)
-    throw std::runtime_error("cannot create a DDS participant on domain " +
-                             std::to_string(options_.domain_id));
+  if (!participant_) {
+    const auto& sec = options_.resolved_security;
+    throw std::runtime_error(
+        "cannot create a DDS participant on domain " + std::to_string(options_.domain_id) +
+        (sec && sec->files ? " with DDS Security (enclave " + sec->files->dir + ")" : ""));
+  }
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create DDS publisher/subscriber");

@@ -22,5 +22,6 @@ int main(int argc, char** argv) {
   node.log().info("running: fusing " + node.topic_name(msl::topics::kJointStates.name) + " + " +
                   node.topic_name(msl::topics::kImu.name));
   node.spin();
+  std::printf("%s\n", fuser.summary().c_str());
   return 0;
 }

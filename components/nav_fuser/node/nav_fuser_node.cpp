@@ -125,6 +125,16 @@ void NavFuserNode::publish(const std::vector<NavOutput>& outputs) {
   }
 }
 
+std::string NavFuserNode::summary() const {
+  const NavDiagnostics& d = fuser_.diagnostics();
+  return "nav_fuser: received " + std::to_string(d.imu_received) + " imu samples, " +
+         std::to_string(d.joints_received) + " joint states; fused " + std::to_string(d.imu_fused) +
+         " imu, " + std::to_string(d.joints_fused) + " wheel intervals; rejected " +
+         std::to_string(d.rejected_non_finite + d.rejected_stale + d.rejected_out_of_order +
+                        d.rejected_time_jump) +
+         "; odom published " + std::to_string(odom_pub_ ? odom_pub_->published() : 0);
+}
+
 void NavFuserNode::update_diagnostics() {
   const NavDiagnostics& d = fuser_.diagnostics();
   auto& diag = node_.diagnostics();

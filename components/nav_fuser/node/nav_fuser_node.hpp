@@ -30,6 +30,8 @@ std::optional<JointSample> to_joint_sample(const sensor_msgs::msg::JointState& m
 class NavFuserNode {
  public:
   NavFuserNode(runtime::Node& node, const NavFuserNodeParams& params);
+  /// One line for the end of a run: samples received and fused per topic, rejections.
+  std::string summary() const;
 
  private:
   void publish(const std::vector<NavOutput>& outputs);

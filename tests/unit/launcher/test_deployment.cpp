@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "msl/launcher/command.hpp"
 #include "msl/launcher/deployment.hpp"
 #include "msl/launcher/variables.hpp"
 
@@ -305,4 +306,33 @@ TEST(Variables, Syntax) {
 }
 
 }  // namespace
+TEST(Deployment, SecuritySectionReachesEveryProcessAsTheSros2Environment) {
+  // GIVEN a deployment with a security section (keystore relative to the file).
+  const auto r = parse(R"(name: s
+security: {keystore: keys, strategy: Enforce}
+processes:
+  - {name: a, executable: /bin/true}
+)");
+  ASSERT_TRUE(r.errors.empty()) << r.errors.front().text();
+  EXPECT_TRUE(r.deployment.security.enabled);
+  EXPECT_EQ(r.deployment.security.keystore, "/deploy/keys");
+  // THEN every process gets ROS_SECURITY_ENABLE, _KEYSTORE and _STRATEGY.
+  const Command c = build_command(r.deployment, r.deployment.processes[0]);
+  EXPECT_EQ(c.env.at("ROS_SECURITY_ENABLE"), "true");
+  EXPECT_EQ(c.env.at("ROS_SECURITY_KEYSTORE"), "/deploy/keys");
+  EXPECT_EQ(c.env.at("ROS_SECURITY_STRATEGY"), "Enforce");
+  // AND `enable: false` turns it off; a bad strategy and a missing keystore are named with their lines.
+  const auto off =
+      parse("name: s\nsecurity: {enable: false}\nprocesses:\n  - {name: a, executable: /bin/true}\n");
+  ASSERT_TRUE(off.errors.empty()) << off.errors.front().text();
+  EXPECT_EQ(build_command(off.deployment, off.deployment.processes[0]).env.count("ROS_SECURITY_ENABLE"), 0u);
+  const auto bad =
+      parse("name: s\nsecurity:\n  strategy: enforce\nprocesses:\n  - {name: a, executable: /bin/true}\n");
+  ASSERT_EQ(bad.errors.size(), 2u);
+  EXPECT_EQ(bad.errors[0].text(),
+            "dep.yaml:2: key 'security.keystore': missing (required): the keystore made by msl-keystore");
+  EXPECT_EQ(bad.errors[1].text(),
+            "dep.yaml:3: key 'security.strategy': 'enforce': expected Enforce or Permissive");
+}
+
 }  // namespace msl::launcher

@@ -68,6 +68,14 @@ struct ProcessSpec {
   std::map<std::string, int> key_lines;  ///< line of each key given
 };
 
+/// DDS Security for every process (SROS2: the ROS_SECURITY_* environment); keystore made by msl-keystore.
+struct SecuritySpec {
+  bool enabled = false;              ///< `security:` given (and not `enable: false`)
+  std::string keystore;              ///< ROS_SECURITY_KEYSTORE, absolute
+  std::string strategy = "Enforce";  ///< ROS_SECURITY_STRATEGY: Enforce | Permissive
+  int line = 0;
+};
+
 struct Deployment {
   std::string source;  ///< the file, for messages
   std::string dir;     ///< its directory (absolute): relative paths are relative to it
@@ -76,6 +84,7 @@ struct Deployment {
   int domain_id = 0;        ///< DDS domain of every process (ROS_DOMAIN_ID)
   std::string dds_profile;  ///< FASTRTPS_DEFAULT_PROFILES_FILE for every process ("" = none)
   std::map<std::string, std::string> env;
+  SecuritySpec security;
   std::string log_dir;  ///< relative to the current directory (a CLI path), not to the file
   std::map<std::string, std::string> variables;  ///< final values of every variable used
   std::vector<ProcessSpec> processes;

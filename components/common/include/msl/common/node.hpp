@@ -29,6 +29,7 @@
 #include "msl/common/params.hpp"
 #include "msl/common/time.hpp"
 #include "msl/common/topics.hpp"
+#include "msl/security/security.hpp"
 
 namespace msl::runtime {
 
@@ -43,7 +44,19 @@ struct NodeOptions {
       16u << 20;  ///< SHM segment; 1 MB images need far more than the 512 KiB default
   std::uint32_t udp_buffer_bytes = 4u << 20;  ///< UDP socket buffers; 4 MiB keeps 640x480 frames at 30 fps
   double diagnostics_period_s = 1.0;          ///< /diagnostics heartbeat period
+  std::string enclave;  ///< DDS Security enclave ("" = "/<namespace>/<node name>"), announced in USER_DATA
+  std::optional<security::Settings>
+      security;  ///< DDS Security; unset: the ROS_SECURITY_* environment (SROS2)
+  /// The enclave's files checked and chosen (load_parameters does it, so a bad keystore is a configuration
+  /// error); unset: the participant resolves them itself.
+  std::optional<security::Resolution> resolved_security;
 };
+
+/// The node's enclave: `enclave`, else "/<namespace>/<node name>".
+std::string enclave_of(const NodeOptions& options);
+/// Resolves options->security for the node's enclave into options->resolved_security (a Permissive fallback's
+/// warning on stderr). Throws security::SecurityError (Enforce, unusable files) naming the file.
+void resolve_security(NodeOptions* options);
 
 /// Participant QoS for `options` (name, USER_DATA enclave, transports). Shared with components that open a
 /// raw participant of their own (the recorder).

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace msl {
 
@@ -50,6 +51,25 @@ constexpr TopicSpec kBallTruth{"/sim/ball_truth", qos::reliable(50)};
 constexpr TopicSpec kRobotTruth{"/sim/robot_truth", qos::reliable(50)};  // nav_msgs/Odometry, simulation only
 constexpr TopicSpec kDiagnostics{"/diagnostics", qos::reliable(10)};
 }  // namespace topics
+
+/// What one node executable publishes and subscribes with its default topic names (ROS names, relative to
+/// its namespace; "*" = any topic, for the recorder and the player): its least-privilege DDS Security
+/// permissions (msl-keystore). Every node also publishes /diagnostics, and every participant publishes and
+/// reads ros_discovery_info; both are added by node_permissions_topics.
+struct NodeEndpoints {
+  const char* executable;  ///< e.g. "msl_camera_driver"
+  const char* node_name;   ///< its default node.name, e.g. "camera_driver"
+  std::vector<std::string> publishes;
+  std::vector<std::string> subscribes;
+};
+/// Every msl executable that joins DDS.
+const std::vector<NodeEndpoints>& node_endpoints();
+/// The entry of `executable` (a name or a path ending in it); nullptr if it is not ours.
+const NodeEndpoints* node_endpoints_of(const std::string& executable);
+/// DDS topic names a node in `ns` publishes (`publish`) or subscribes, with /diagnostics and
+/// ros_discovery_info.
+std::vector<std::string> node_permission_topics(const NodeEndpoints& node, const std::string& ns,
+                                                bool publish);
 
 /// ROS name under a namespace: ("/robot1", "/odom") -> "/robot1/odom"; ("", "/odom") -> "/odom".
 std::string qualified_name(const std::string& ns, const std::string& ros_name);
