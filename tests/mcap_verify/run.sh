@@ -7,7 +7,7 @@ tests=$1
 shift
 missing() {
   local p
-  for p in @mcap/core @foxglove/rosmsg2-serialization @foxglove/wasm-zstd @foxglove/wasm-lz4; do
+  for p in @mcap/core @foxglove/rosmsg2-serialization @foxglove/wasm-zstd @foxglove/wasm-lz4 js-yaml; do
     [ -d "$tests/node_modules/$p" ] || return 0
   done
   return 1

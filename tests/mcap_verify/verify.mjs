@@ -4,7 +4,10 @@
 // @foxglove/wasm-zstd and @foxglove/wasm-lz4 (LZ4 frame format). Messages of the recorder test publisher
 // (tests/integration/recorder/rec_test_pub.cpp, same formulas) are compared field by field.
 //   node verify.mjs FILE --mode indexed|stream [--expect TOPIC=COUNT]... [--test-topics]
-//                   [--compression none|zstd|lz4]
+//                   [--compression none|zstd|lz4] [--rosbag2-metadata]
+// --rosbag2-metadata (indexed mode) requires rosbag2's Metadata record "rosbag2": ROS_DISTRO, and a
+// serialized_metadata that js-yaml parses as a metadata.yaml naming this file with the file's topics, types and
+// message counts.
 // Prints "verify: TOPIC COUNT" per topic, "verify: chunks COMPRESSION=N ..." (stream mode counts the Chunk
 // records, indexed mode the Chunk Index records), then "verify: OK"; exit 1 on any mismatch. --compression
 // requires every chunk to use that compression.
@@ -14,6 +17,8 @@ import { parse } from "@foxglove/rosmsg";
 import { MessageReader } from "@foxglove/rosmsg2-serialization";
 import * as zstd from "@foxglove/wasm-zstd";
 import lz4 from "@foxglove/wasm-lz4";
+import { load as loadYaml } from "js-yaml";
+import { basename } from "node:path";
 
 await zstd.isLoaded;
 await lz4.isLoaded;
@@ -28,6 +33,7 @@ let mode = "indexed";
 const expect = new Map();
 let testTopics = false;
 let wantCompression;
+let wantRosbag2Metadata = false;
 for (let i = 1; i < args.length; i++) {
   if (args[i] === "--mode") mode = args[++i];
   else if (args[i] === "--expect") {
@@ -35,6 +41,7 @@ for (let i = 1; i < args.length; i++) {
     expect.set(t, Number(n));
   } else if (args[i] === "--test-topics") testTopics = true;
   else if (args[i] === "--compression") wantCompression = args[++i] === "none" ? "" : args[i];
+  else if (args[i] === "--rosbag2-metadata") wantRosbag2Metadata = true;
   else throw new Error(`unknown argument ${args[i]}`);
 }
 
@@ -173,6 +180,39 @@ if (mode === "indexed") {
   }
   if (!reader.statistics) fail("no statistics record");
   else eq(reader.statistics.messageCount, n, "statistics message_count");
+  if (wantRosbag2Metadata) {
+    const records = [];
+    for await (const m of reader.readMetadata({ name: "rosbag2" })) records.push(m);
+    if (records.length !== 1) fail(`${records.length} Metadata records named rosbag2, expected 1`);
+    for (const m of records) {
+      if (!m.metadata.get("ROS_DISTRO")) fail("rosbag2 metadata without ROS_DISTRO");
+      const yaml = m.metadata.get("serialized_metadata");
+      let info;
+      try {
+        info = loadYaml(yaml ?? "").rosbag2_bagfile_information;
+      } catch (e) {
+        fail(`serialized_metadata is not YAML: ${e.message}`);
+      }
+      if (!info) {
+        fail("serialized_metadata has no rosbag2_bagfile_information");
+        continue;
+      }
+      eq(info.storage_identifier, "mcap", "metadata storage_identifier");
+      eq(BigInt(info.message_count), n, "metadata message_count");
+      eq(info.files?.[0]?.path, basename(file), "metadata files[0].path");
+      eq(info.relative_file_paths?.[0], basename(file), "metadata relative_file_paths[0]");
+      const byTopic = new Map();
+      for (const c of channels.values()) byTopic.set(c.topic, schemas.get(c.schemaId)?.name);
+      eq(info.topics_with_message_count.length, byTopic.size, "metadata topic count");
+      for (const t of info.topics_with_message_count) {
+        const name = t.topic_metadata.name;
+        eq(t.topic_metadata.type, byTopic.get(name), `metadata type of ${name}`);
+        eq(t.message_count, counts.get(name) ?? 0, `metadata message_count of ${name}`);
+        if (!t.topic_metadata.offered_qos_profiles) fail(`metadata of ${name} without offered_qos_profiles`);
+      }
+      console.log(`verify: rosbag2 metadata ${info.topics_with_message_count.length} topics, ${info.message_count} messages`);
+    }
+  }
 } else {
   const reader = new McapStreamReader({ validateCrcs: true, decompressHandlers, includeChunks: true });
   const block = new Uint8Array(8 << 20);

@@ -155,6 +155,10 @@ bool McapWriter::flush() {
   return true;
 }
 
+void McapWriter::add_metadata(const std::string& name, std::map<std::string, std::string> metadata) {
+  metadata_.emplace_back(name, std::move(metadata));
+}
+
 bool McapWriter::close() {
   if (closed_) return !failed_;
   if (failed_) {
@@ -167,6 +171,23 @@ bool McapWriter::close() {
     sink_->close();
     return false;
   }
+  for (const auto& [name, map] : metadata_) {
+    scratch_.clear();
+    Encoder m(scratch_);
+    const auto r = m.begin_record(Opcode::kMetadata);
+    m.str(name);
+    m.string_map(map);
+    m.end_record(r);
+    const std::uint64_t at = offset_;
+    if (!emit_data(scratch_)) {
+      closed_ = true;
+      sink_->close();
+      return false;
+    }
+    metadata_indexes_.push_back({at, scratch_.size(), name});
+    ++stats_.metadata_count;
+  }
+  good_offset_ = offset_;
   scratch_.clear();
   Encoder e(scratch_);
   auto rec = e.begin_record(Opcode::kDataEnd);
@@ -210,6 +231,15 @@ bool McapWriter::close() {
       s.str(c.compression);
       s.u64(c.compressed_size);
       s.u64(c.uncompressed_size);
+      s.end_record(r);
+    }
+  });
+  group(Opcode::kMetadataIndex, [&] {
+    for (const auto& m : metadata_indexes_) {
+      const auto r = s.begin_record(Opcode::kMetadataIndex);
+      s.u64(m.offset);
+      s.u64(m.length);
+      s.str(m.name);
       s.end_record(r);
     }
   });

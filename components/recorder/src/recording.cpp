@@ -1,5 +1,7 @@
 #include "msl/recorder/recording.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <filesystem>
 
 namespace msl::recorder {
@@ -29,7 +31,63 @@ Recording::Recording(RecordingOptions options, MessageDefinitions definitions, S
   if (!exists_) exists_ = [](const std::string& path) { return std::filesystem::exists(path); };
 }
 
+std::string bag_metadata_yaml(const std::string& file_name, const std::vector<BagTopic>& topics,
+                              std::uint64_t start_ns, std::uint64_t end_ns) {
+  std::uint64_t total = 0;
+  for (const auto& t : topics) total += t.message_count;
+  const std::uint64_t duration = end_ns > start_ns ? end_ns - start_ns : 0;
+  YAML::Emitter y;
+  y << YAML::BeginMap << YAML::Key << "rosbag2_bagfile_information" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "version" << YAML::Value << 5;
+  y << YAML::Key << "storage_identifier" << YAML::Value << "mcap";
+  y << YAML::Key << "duration" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds" << YAML::Value
+    << duration << YAML::EndMap;
+  y << YAML::Key << "starting_time" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds_since_epoch"
+    << YAML::Value << start_ns << YAML::EndMap;
+  y << YAML::Key << "message_count" << YAML::Value << total;
+  y << YAML::Key << "topics_with_message_count" << YAML::Value << YAML::BeginSeq;
+  for (const auto& t : topics) {
+    y << YAML::BeginMap << YAML::Key << "topic_metadata" << YAML::Value << YAML::BeginMap;
+    y << YAML::Key << "name" << YAML::Value << t.name;
+    y << YAML::Key << "type" << YAML::Value << t.type;
+    y << YAML::Key << "serialization_format" << YAML::Value << "cdr";
+    y << YAML::Key << "offered_qos_profiles" << YAML::Value << YAML::DoubleQuoted << t.offered_qos_profiles;
+    y << YAML::EndMap << YAML::Key << "message_count" << YAML::Value << t.message_count << YAML::EndMap;
+  }
+  y << YAML::EndSeq;
+  y << YAML::Key << "compression_format" << YAML::Value << YAML::DoubleQuoted << "";
+  y << YAML::Key << "compression_mode" << YAML::Value << YAML::DoubleQuoted << "";
+  y << YAML::Key << "relative_file_paths" << YAML::Value << YAML::BeginSeq << file_name << YAML::EndSeq;
+  y << YAML::Key << "files" << YAML::Value << YAML::BeginSeq << YAML::BeginMap;
+  y << YAML::Key << "path" << YAML::Value << file_name;
+  y << YAML::Key << "starting_time" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds_since_epoch"
+    << YAML::Value << start_ns << YAML::EndMap;
+  y << YAML::Key << "duration" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds" << YAML::Value
+    << duration << YAML::EndMap;
+  y << YAML::Key << "message_count" << YAML::Value << total;
+  y << YAML::EndMap << YAML::EndSeq;
+  y << YAML::EndMap << YAML::EndMap;
+  return std::string(y.c_str()) + "\n";
+}
+
 Recording::~Recording() { close(); }
+
+bool Recording::close_file() {
+  const mcap::Statistics& st = writer_->statistics();
+  std::vector<BagTopic> topics;
+  for (std::size_t i = 0; i < topics_.size(); ++i) {
+    if (!channel_ids_[i]) continue;
+    const auto n = st.channel_message_counts.find(channel_ids_[i]);
+    topics.push_back({topics_[i].topic, topics_[i].ros_type, topics_[i].offered_qos_profiles,
+                      n == st.channel_message_counts.end() ? 0 : n->second});
+  }
+  const std::string file = files_.back().substr(files_.back().find_last_of('/') + 1);
+  writer_->add_metadata(
+      "rosbag2",
+      {{"ROS_DISTRO", "humble"},
+       {"serialized_metadata", bag_metadata_yaml(file, topics, st.message_start_time, st.message_end_time)}});
+  return writer_->close();
+}
 
 bool Recording::start() { return open_next_file(); }
 
@@ -118,7 +176,7 @@ bool Recording::write(int topic, TimeNs log_time, TimeNs publish_time, const std
   }
   if (file_has_messages_ &&
       should_split(options_.split, current_file_bytes() + size, file_first_log_time_, log_time)) {
-    if (!writer_->close()) {
+    if (!close_file()) {
       set_error(writer_->error());
       ++c.dropped;
       return false;
@@ -160,7 +218,7 @@ bool Recording::flush() {
 
 bool Recording::close() {
   if (!writer_) return !failed();
-  const bool ok = writer_->close();
+  const bool ok = close_file();
   if (!ok && !writer_->error().empty()) set_error(writer_->error());
   writer_.reset();
   return ok && !failed();

@@ -4,7 +4,8 @@
 # detection, 2 x CRLB at 10 frames, 0.15 m at 20, 0.05 m at the last frame, no false track). Then the same
 # scenario written as a dataset through msl-eval (the deployment's drag model): the offline and live paths agree
 # on every flight (same ball, a track found, frames to track within 2, landing errors within 5 cm, same
-# false-track count). Each recording decodes with Foxglove's parser as written and keeps every ball's truth.
+# false-track count). Each recording decodes with Foxglove's parser as written, carries rosbag2's metadata
+# record (checked with js-yaml) and keeps every ball's truth.
 # usage: sim_scenarios.sh BIN SOURCE_DIR DOMAIN_ID
 source "$(dirname "$0")/../lib.sh"
 BIN=$1 SRC=$2 DOMAIN=$3
@@ -36,7 +37,8 @@ for s in "${scenarios[@]}"; do
   done
   [ ! -e "$TMP/$s.rec/ball$balls" ] || { echo "FAIL: $s: the recording has truth of ball$balls" >&2; failed=1; }
   # Foxglove's own parser (@foxglove/rosmsg) decodes every message of every recorded topic as written.
-  if bash "$SRC/tests/mcap_verify/run.sh" "$SRC/tests" "$TMP/$s.mcap" --mode indexed >"$TMP/$s.verify" 2>&1; then
+  if bash "$SRC/tests/mcap_verify/run.sh" "$SRC/tests" "$TMP/$s.mcap" --mode indexed --rosbag2-metadata \
+    >"$TMP/$s.verify" 2>&1; then
     topics=$(grep -c '^verify: /' "$TMP/$s.verify")
     ((topics >= 10)) || { cat "$TMP/$s.verify"; echo "FAIL: $s: the recording decodes only $topics topics" >&2; failed=1; }
   else

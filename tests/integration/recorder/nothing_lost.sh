@@ -39,7 +39,7 @@ for topic in /camera/image_raw /robot/imu /robot/joint_states; do
   [ "$in_file" = "$published" ] || fail "$topic: file has $in_file != published $published"
   expect+=(--expect "$topic=$published")
 done
-bash "$tests/mcap_verify/run.sh" "$tests" "$work/rec.mcap" --mode indexed --test-topics "${expect[@]}" \
+bash "$tests/mcap_verify/run.sh" "$tests" "$work/rec.mcap" --mode indexed --rosbag2-metadata --test-topics "${expect[@]}" \
   || fail "independent verification failed"
 echo "recorder CPU: ${cpu}% of one core over $(awk -v a="$t0" -v b="$t1" 'BEGIN {printf "%.1f", b - a}') s," \
   "file $(stat -c %s "$work/rec.mcap") bytes"

@@ -1,6 +1,7 @@
 // Recording core: rosbag2 conventions in the files, splitting, never overwriting, counters, full disk;
 // ros2msg definitions generated from our IDL against the ROS 2 Humble .msg field lists; QoS metadata.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <fstream>
@@ -268,6 +269,22 @@ TEST(Recording, WritesRosbag2ConventionsAndCounts) {
   EXPECT_EQ(s->name, "sensor_msgs/msg/Imu");
   EXPECT_EQ(s->encoding, "ros2msg");
   EXPECT_EQ(s->data, *MessageDefinitions::builtin().ros2msg("sensor_msgs/msg/Imu"));
+  // rosbag2's Metadata record: the metadata.yaml of a bag of this one file, with its counts and times.
+  const std::string bytes(f.begin(), f.end());
+  const auto at = bytes.find("serialized_metadata");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_NE(bytes.find("rosbag2"), std::string::npos);
+  EXPECT_NE(bytes.find("ROS_DISTRO"), std::string::npos);
+  const std::string yaml =
+      bag_metadata_yaml("run.mcap", {{"/robot/imu", "sensor_msgs/msg/Imu", qos, 10}}, 1000, 1009);
+  EXPECT_NE(bytes.find(yaml), std::string::npos) << yaml;
+  const YAML::Node info = YAML::Load(yaml)["rosbag2_bagfile_information"];
+  EXPECT_EQ(info["version"].as<int>(), 5);
+  EXPECT_EQ(info["message_count"].as<int>(), 10);
+  EXPECT_EQ(info["duration"]["nanoseconds"].as<int>(), 9);
+  EXPECT_EQ(info["files"][0]["path"].as<std::string>(), "run.mcap");
+  EXPECT_EQ(info["topics_with_message_count"][0]["topic_metadata"]["offered_qos_profiles"].as<std::string>(),
+            qos);
 }
 
 TEST(Recording, SplitsBySizeAndDurationAndNeverOverwrites) {

@@ -1,5 +1,6 @@
 // MCAP writer: chunked (uncompressed by default, as rosbag2; zstd or lz4 on request), message indexes after
-// every chunk, summary (schemas, channels, chunk indexes, statistics), summary offsets and footer at close. A
+// every chunk, Metadata records at close, summary (schemas, channels, chunk indexes, metadata indexes,
+// statistics), summary offsets and footer at close. A
 // chunk reaches the sink when it is full or at flush(), as one contiguous block of complete records, so a
 // file cut off at any point (SIGKILL, full disk) is readable by a streaming reader up to the last flushed
 // chunk. DDS-free; never reads a clock.
@@ -42,6 +43,9 @@ class McapWriter {
   /// Adds a message to the current chunk (written when full). `message.channel_id` must come from
   /// add_channel.
   bool write(const mcap::MessageView& message);
+  /// A Metadata record (name, key-value pairs), written at close() after the last chunk and indexed in the
+  /// summary (rosbag2: "rosbag2" with the bag's serialized metadata.yaml).
+  void add_metadata(const std::string& name, std::map<std::string, std::string> metadata);
   /// Writes the current chunk and its message indexes now.
   bool flush();
   /// flush(), then Data End, summary, summary offsets, footer and magic; closes the sink. Idempotent.
@@ -73,6 +77,12 @@ class McapWriter {
   std::vector<mcap::Schema> schemas_;
   std::vector<mcap::Channel> channels_;
   std::vector<mcap::ChunkIndex> chunk_indexes_;
+  std::vector<std::pair<std::string, std::map<std::string, std::string>>> metadata_;  // written at close
+  struct MetadataIndex {
+    std::uint64_t offset, length;
+    std::string name;
+  };
+  std::vector<MetadataIndex> metadata_indexes_;
   mcap::Statistics stats_;
   // Current chunk.
   std::vector<std::uint8_t> chunk_;

@@ -30,6 +30,16 @@ bool should_split(const SplitPolicy& policy, std::uint64_t bytes, TimeNs first_l
 /// Path of file `index` of a recording: 0 -> `output`; k -> "<stem>_<k><ext>" (run.mcap -> run_1.mcap).
 std::string split_file_path(const std::string& output, int index);
 
+/// One topic of a bag's metadata.yaml.
+struct BagTopic {
+  std::string name, type, offered_qos_profiles;
+  std::uint64_t message_count = 0;
+};
+/// rosbag2's metadata.yaml (rosbag2_bagfile_information, version 5 as Humble writes it) of a bag holding the
+/// one MCAP file `file_name`.
+std::string bag_metadata_yaml(const std::string& file_name, const std::vector<BagTopic>& topics,
+                              std::uint64_t start_ns, std::uint64_t end_ns);
+
 struct RecordingOptions {
   std::string output = "recording.mcap";  ///< path of the first file
   SplitPolicy split;
@@ -84,6 +94,9 @@ class Recording {
 
  private:
   bool open_next_file();
+  /// Closes the current file with rosbag2's Metadata record ("rosbag2": ROS_DISTRO and serialized_metadata,
+  /// the metadata.yaml of a bag holding just this file).
+  bool close_file();
   bool add_channel_to_writer(std::size_t index);
   void set_error(const std::string& e) {
     if (error_.empty()) error_ = e;
