@@ -50,9 +50,10 @@ msl_idl_package(tf2_msgs DEPENDS geometry_msgs)
 msl_idl_package(visualization_msgs DEPENDS geometry_msgs std_msgs sensor_msgs builtin_interfaces)
 msl_idl_package(diagnostic_msgs DEPENDS std_msgs)
 msl_idl_package(msl_msgs DEPENDS geometry_msgs std_msgs sensor_msgs builtin_interfaces)
+msl_idl_package(rmw_dds_common)
 
 # Everything a node may need.
 add_library(msl_msgs_all INTERFACE)
 target_link_libraries(msl_msgs_all INTERFACE msl_builtin_interfaces msl_std_msgs msl_geometry_msgs msl_sensor_msgs
                                             msl_nav_msgs msl_tf2_msgs msl_visualization_msgs msl_diagnostic_msgs
-                                            msl_msl_msgs)
+                                            msl_msl_msgs msl_rmw_dds_common)

@@ -55,5 +55,11 @@ add_subdirectory(deployments)
 # The .deb: built, unpacked, its dataset.yaml run, its systemd unit verified.
 add_subdirectory(install)
 
+# The ROS 2 graph (ros_discovery_info) read by a CycloneDDS peer while sim.yaml runs (domain 117).
+if(TARGET msl_cyclone_graph AND TARGET msl-launch)
+  add_test(NAME interop.ros_graph COMMAND ${here}/ros_graph.sh $<TARGET_FILE_DIR:msl-launch> ${CMAKE_SOURCE_DIR} 117)
+  set_tests_properties(interop.ros_graph PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS realtime)
+endif()
+
 # DDS Security: a secured sim deployment against outsiders, bad keystores at start-up.
 add_subdirectory(security)

@@ -11,7 +11,8 @@ set(types builtin_interfaces/Time std_msgs/Header geometry_msgs/Point geometry_m
           geometry_msgs/Quaternion geometry_msgs/Pose geometry_msgs/PoseWithCovariance geometry_msgs/Twist
           geometry_msgs/TwistWithCovariance sensor_msgs/Image sensor_msgs/Imu sensor_msgs/JointState
           nav_msgs/Odometry msl_msgs/BallTrack msl_msgs/BallTrackArray diagnostic_msgs/KeyValue
-          diagnostic_msgs/DiagnosticStatus diagnostic_msgs/DiagnosticArray)
+          diagnostic_msgs/DiagnosticStatus diagnostic_msgs/DiagnosticArray rmw_dds_common/Gid
+          rmw_dds_common/NodeEntitiesInfo rmw_dds_common/ParticipantEntitiesInfo)
 set(idl_out ${CMAKE_CURRENT_BINARY_DIR}/idl)
 set(c_out ${CMAKE_CURRENT_BINARY_DIR}/c)
 set(sources)
@@ -43,3 +44,8 @@ add_executable(msl_cyclone_peer cyclone_peer.c ${sources})
 target_include_directories(msl_cyclone_peer PRIVATE ${c_out})
 target_link_libraries(msl_cyclone_peer PRIVATE CycloneDDS::ddsc m)
 target_compile_options(msl_cyclone_peer PRIVATE -Wno-unused-parameter)
+# The ROS 2 graph as `ros2 node info` reads it: ros_discovery_info plus the builtin endpoint topics.
+add_executable(msl_cyclone_graph cyclone_graph.c ${sources})
+target_include_directories(msl_cyclone_graph PRIVATE ${c_out})
+target_link_libraries(msl_cyclone_graph PRIVATE CycloneDDS::ddsc)
+target_compile_options(msl_cyclone_graph PRIVATE -Wno-unused-parameter)

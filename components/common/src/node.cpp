@@ -1,6 +1,7 @@
 #include "msl/common/node.hpp"
 
 #include <diagnostic_msgs/msg/DiagnosticArrayPubSubTypes.h>
+#include <rmw_dds_common/msg/ParticipantEntitiesInfoPubSubTypes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <unistd.h>
@@ -8,6 +9,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <iostream>
 #include <stdexcept>
@@ -204,6 +206,15 @@ Node::Node(NodeOptions options)
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create DDS publisher/subscriber");
+  {
+    // rmw's graph topic: raw DDS name, reliable, transient local, keep last 1 (late joiners get the latest).
+    auto* topic = find_or_create_topic("ros_discovery_info",
+                                       std::make_unique<rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType>());
+    dds::DataWriterQos q = publisher_->get_default_datawriter_qos();
+    apply(Qos{Reliability::kReliable, Durability::kTransientLocal, 1}, q);
+    graph_writer_ = publisher_->create_datawriter(topic, q);
+    if (!graph_writer_) throw std::runtime_error("cannot create the ros_discovery_info writer");
+  }
   waitset_.attach_condition(wake_);
 
   diagnostics_writer_ = std::make_unique<DiagnosticsWriter>();
@@ -238,9 +249,7 @@ TimeNs Node::now() {
       .count();
 }
 
-dds::Topic* Node::find_or_create_topic(const std::string& ros_name,
-                                       std::unique_ptr<dds::TopicDataType> type) {
-  const std::string name = topic_name(ros_name);
+dds::Topic* Node::find_or_create_topic(const std::string& name, std::unique_ptr<dds::TopicDataType> type) {
   const std::string type_name = type->getName();
   if (!participant_->find_type(type_name).get()) {
     dds::TypeSupport support(type.release());
@@ -259,22 +268,53 @@ dds::Topic* Node::find_or_create_topic(const std::string& ros_name,
 
 dds::DataWriter* Node::make_writer(const std::string& ros_name, const Qos& qos,
                                    std::unique_ptr<dds::TopicDataType> type) {
-  auto* topic = find_or_create_topic(ros_name, std::move(type));
+  auto* topic = find_or_create_topic(topic_name(ros_name), std::move(type));
   dds::DataWriterQos wqos = publisher_->get_default_datawriter_qos();
   apply(qos, wqos);
   auto* writer = publisher_->create_datawriter(topic, wqos);
   if (!writer) throw std::runtime_error("cannot create a DDS writer on " + topic->get_name());
+  writer_guids_.push_back(writer->guid());
+  publish_graph();
   return writer;
 }
 
 dds::DataReader* Node::make_reader(const std::string& ros_name, const Qos& qos,
                                    std::unique_ptr<dds::TopicDataType> type) {
-  auto* topic = find_or_create_topic(ros_name, std::move(type));
+  auto* topic = find_or_create_topic(topic_name(ros_name), std::move(type));
   dds::DataReaderQos rqos = subscriber_->get_default_datareader_qos();
   apply(qos, rqos);
   auto* reader = subscriber_->create_datareader(topic, rqos);
   if (!reader) throw std::runtime_error("cannot create a DDS reader on " + topic->get_name());
+  reader_guids_.push_back(reader->guid());
+  publish_graph();
   return reader;
+}
+
+namespace {
+// rmw_fastrtps' GID of a GUID: prefix (12 bytes), entity id (4 bytes), zeros up to Humble's 24 bytes.
+rmw_dds_common::msg::Gid gid_of(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  rmw_dds_common::msg::Gid gid;
+  std::array<std::uint8_t, 24> data{};
+  std::memcpy(data.data(), guid.guidPrefix.value, 12);
+  std::memcpy(data.data() + 12, guid.entityId.value, 4);
+  gid.data(data);
+  return gid;
+}
+}  // namespace
+
+void Node::publish_graph() {
+  if (!graph_writer_) return;
+  rmw_dds_common::msg::ParticipantEntitiesInfo info;
+  info.gid(gid_of(participant_->guid()));
+  rmw_dds_common::msg::NodeEntitiesInfo node;
+  std::string ns = qualified_name(options_.ns, "/");  // "/" or "/robot7/"
+  if (ns.size() > 1) ns.pop_back();
+  node.node_namespace(ns);
+  node.node_name(options_.name);
+  for (const auto& g : reader_guids_) node.reader_gid_seq().push_back(gid_of(g));
+  for (const auto& g : writer_guids_) node.writer_gid_seq().push_back(gid_of(g));
+  info.node_entities_info_seq().push_back(node);
+  graph_writer_->write(&info);
 }
 
 void Node::add_subscription(std::unique_ptr<Subscription> sub) {

@@ -225,7 +225,10 @@ class Node {
 
   static TimeNs to_ns(const eprosima::fastrtps::rtps::Time_t& t);
   eprosima::fastdds::dds::Topic* find_or_create_topic(
-      const std::string& ros_name, std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type);
+      const std::string& dds_name, std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type);
+  /// ros_discovery_info (rmw_dds_common): this participant's GID and the node with its endpoints' GIDs, so
+  /// `ros2 node list/info` and `ros2 topic info -v` see the node. Republished at every new endpoint.
+  void publish_graph();
   eprosima::fastdds::dds::DataWriter* make_writer(
       const std::string& ros_name, const Qos& qos,
       std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type);
@@ -247,6 +250,8 @@ class Node {
   std::vector<Timer> timers_;
   struct DiagnosticsWriter;
   std::unique_ptr<DiagnosticsWriter> diagnostics_writer_;
+  eprosima::fastdds::dds::DataWriter* graph_writer_ = nullptr;
+  std::vector<eprosima::fastrtps::rtps::GUID_t> reader_guids_, writer_guids_;
 };
 
 }  // namespace msl::runtime
