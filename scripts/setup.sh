@@ -17,7 +17,7 @@ packages=(
   procps iproute2
   cyclonedds-dev cyclonedds-tools zlib1g-dev libzstd-dev liblz4-dev
   chromium
-  dpkg-dev file systemd
+  dpkg-dev file systemd openssl
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -3,6 +3,7 @@
 # enclave exits 2 (a configuration error: never respawned) naming the keystore and the enclave; Permissive warns
 # and runs unsecured; a key that does not match its certificate and a permissions file edited after signing
 # name the file; msl-launch --dry-run of a secured deployment reports the missing enclave with the node's name.
+# OpenSSL's command line tools verify the keystore's certificate chain and S/MIME signatures.
 # usage: bad_keystore.sh BIN SOURCE_DIR
 source "$(dirname "$0")/../lib.sh"
 BIN=$1 SRC=$2
@@ -12,6 +13,15 @@ ks=$TMP/keystore
 "$BIN/msl-keystore" enclave "$ks" /camera_driver --publish rt/camera/image_raw >/dev/null || fail "msl-keystore enclave failed"
 "$BIN/msl-keystore" enclave "$ks" /ball_detector --subscribe rt/camera/image_raw >/dev/null || fail "msl-keystore enclave failed"
 "$BIN/msl-keystore" check "$ks" /camera_driver | grep -q "is usable" || fail "a fresh enclave is not usable"
+# OpenSSL's own tools accept what msl-keystore wrote: the certificate chain and the S/MIME signatures.
+e=$ks/enclaves/camera_driver
+openssl verify -CAfile "$e/identity_ca.cert.pem" "$e/cert.pem" | grep -q ": OK" || fail "openssl verify rejects cert.pem"
+for doc in permissions governance; do
+  openssl smime -verify -text -in "$e/$doc.p7s" -CAfile "$e/permissions_ca.cert.pem" -out "$TMP/$doc.xml" 2>"$TMP/smime.err" ||
+    fail "openssl smime -verify rejects $doc.p7s: $(cat "$TMP/smime.err")"
+done
+tr -d "\r" <"$TMP/permissions.xml" | cmp -s - "$e/permissions.xml" || fail "the signed permissions differ from permissions.xml"  # S/MIME text is CRLF
+grep -q "<subject_name>CN=/camera_driver</subject_name>" "$TMP/permissions.xml" || fail "no grant for CN=/camera_driver"
 export ROS_SECURITY_ENABLE=true ROS_SECURITY_KEYSTORE=$ks
 
 expect() {  # expect CODE PATTERN COMMAND...: exit code and a line of its output
