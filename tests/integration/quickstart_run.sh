@@ -15,6 +15,6 @@ tail -6 "$work/out"
 tail -6 "$work/out" | head -1 | grep -qx "== result ==" || fail "the result is not in the last lines"
 tail -5 "$work/out" | grep -qx "all 8 processes ended cleanly" || fail "no clean verdict in the result"
 row=$(tail -n 2 "$work/out" | head -1)
-[[ "$row" =~ ^\ +1\ +0\.30\ +[0-9]+\  ]] || fail "no tracked flight as the table's row: '$row'"
+[[ "$row" =~ ^\ +1\ +0\ +0\.30\ +[0-9]+\  ]] || fail "no tracked flight as the table's row: '$row'"
 tail -n 1 "$work/out" | grep -q "^flight 1: first detection" || fail "the last line is not the flight summary"
 echo "PASS: scripts/run.sh ends with its result"

@@ -22,6 +22,9 @@
 #include <msl_msgs/msg/BallTrackArrayPubSubTypes.h>
 #include <msl_msgs/msg/BallTrackPubSubTypes.h>
 #include <nav_msgs/msg/OdometryPubSubTypes.h>
+#include <rmw_dds_common/msg/GidPubSubTypes.h>
+#include <rmw_dds_common/msg/NodeEntitiesInfoPubSubTypes.h>
+#include <rmw_dds_common/msg/ParticipantEntitiesInfoPubSubTypes.h>
 #include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
 #include <sensor_msgs/msg/CompressedImagePubSubTypes.h>
 #include <sensor_msgs/msg/ImagePubSubTypes.h>
@@ -94,6 +97,10 @@ TEST(Names, EveryIdlTypeRegistersItsRos2Name) {
       registered<msl_msgs::msg::BallTrackPubSubType>("msl_msgs/msg/BallTrack"),
       registered<msl_msgs::msg::BallTrackArrayPubSubType>("msl_msgs/msg/BallTrackArray"),
       registered<msl_msgs::msg::BallStatePubSubType>("msl_msgs/msg/BallState"),
+      registered<rmw_dds_common::msg::GidPubSubType>("rmw_dds_common/msg/Gid"),
+      registered<rmw_dds_common::msg::NodeEntitiesInfoPubSubType>("rmw_dds_common/msg/NodeEntitiesInfo"),
+      registered<rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType>(
+          "rmw_dds_common/msg/ParticipantEntitiesInfo"),
   };
   for (const auto& [ros_type, dds_name] : types) EXPECT_EQ(dds_name, ros2_dds_name(ros_type));
 
