@@ -161,6 +161,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (const auto& u : run.unreadable) std::fprintf(stderr, "msl-eval: skipped: %s\n", u.c_str());
   const msl::evaluation::Metrics metrics = msl::evaluation::compute_metrics(run, match_radius_m);
 
   std::error_code ec;
@@ -192,6 +193,9 @@ int main(int argc, char** argv) {
         "false\n",
         run.frames.size(), data_s, wall_s, wall_s > 0 ? data_s / wall_s : 0.0,
         metrics.confirmed_tracks.size(), metrics.false_tracks.size());
+    if (run.frames_unreadable)
+      std::printf("msl-eval: %zu images unreadable and skipped (named above and in metrics.json)\n",
+                  run.frames_unreadable);
     if (metrics.has_truth)
       std::printf("msl-eval: %llu /ball/tracks frames\n%s",
                   static_cast<unsigned long long>(metrics.detection.frames_processed), metrics.table.c_str());

@@ -346,6 +346,11 @@ std::string html_report(const RunResult& run, const Metrics& m, const ReportOpti
        << " with a camera pose), " << run.imu_samples << " IMU and " << run.joint_samples
        << " joint samples; "
        << (m.has_truth ? "ground truth present." : "no ground truth (ball0): no flight metrics.") << "</p>\n";
+  if (!run.unreadable.empty()) {
+    html << "<p class=\"bad\">" << run.unreadable.size() << " image(s) skipped:</p>\n<ul>\n";
+    for (const auto& u : run.unreadable) html << "<li><code>" << esc(u) << "</code></li>\n";
+    html << "</ul>\n";
+  }
 
   // Per-flight table.
   if (m.has_truth) {

@@ -340,6 +340,9 @@ std::string metrics_json(const Metrics& m, const RunResult& run) {
     << ", \"ball_visible_frames\": " << d.ball_visible_frames
     << ", \"ball_detected_frames\": " << d.ball_detected_frames
     << ", \"other_candidates\": " << d.other_candidates << "},\n";
+  o << "  \"unreadable_images\": [";
+  for (std::size_t i = 0; i < run.unreadable.size(); ++i) o << (i ? ", " : "") << quoted(run.unreadable[i]);
+  o << "],\n";
   o << "  \"nis\": {\"all\": " << nis_json(m.nis_all) << ",\n          \"ball\": " << nis_json(m.nis_ball)
     << "},\n";
   const te::ManagerCounters& c = run.estimator;

@@ -208,6 +208,7 @@ RunResult run_dataset(const std::string& root, const OfflineConfig& config) {
     if (r.status == camera_driver::ReadStatus::kEnd) break;
     if (r.status != camera_driver::ReadStatus::kFrame) {
       ++run.frames_unreadable;
+      run.unreadable.push_back(r.message);
       if (r.status == camera_driver::ReadStatus::kDisconnected) break;
       continue;
     }

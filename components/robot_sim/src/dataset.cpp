@@ -16,8 +16,13 @@ RobotDataset load_robot_dataset(const std::string& folder) {
       i.accel_mps2 = r.accel_mps2;
       d.imu.push_back(i);
     }
-    if (d.joints.empty() && d.imu.empty())
-      throw DatasetError(folder + ": neither " + dataset::kJoints + " nor " + dataset::kImu);
+    // Both are required: every camera pose comes from the wheels and the kicker joint (joints0) and the gyro
+    // (imu0); without one the estimator would run on no pose at all and say nothing.
+    if (d.joints.empty())
+      throw DatasetError(folder + ": " + dataset::kJoints +
+                         " missing or empty (wheels and kicker: the camera pose)");
+    if (d.imu.empty())
+      throw DatasetError(folder + ": " + dataset::kImu + " missing or empty (the gyro: the camera heading)");
     d.epoch = dataset::epoch(folder).value_or(0);
   } catch (const dataset::DatasetError& e) {
     throw DatasetError(e.what());

@@ -99,6 +99,22 @@ TEST(Dataset, ReadsJointsAndImuCsv) {
   EXPECT_EQ(d.epoch, 1700000000000000000LL);
   std::ofstream(dir / "imu0/data.csv") << "#h\n1,0,0,x,0,0,0\n";
   EXPECT_THROW(load_robot_dataset(dir.string()), DatasetError);
+  // A required stream missing or empty is named, never an empty robot.
+  const auto error_of = [&] {
+    try {
+      load_robot_dataset(dir.string());
+    } catch (const DatasetError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::filesystem::remove(dir / "imu0/data.csv");
+  EXPECT_NE(error_of().find("imu0/data.csv missing or empty"), std::string::npos) << error_of();
+  std::ofstream(dir / "imu0/data.csv") << "#timestamp [ns],wx,wy,wz,ax,ay,az\n";
+  EXPECT_NE(error_of().find("imu0/data.csv missing or empty"), std::string::npos) << error_of();
+  std::ofstream(dir / "imu0/data.csv") << "#timestamp [ns],wx,wy,wz,ax,ay,az\n1,0,0,0,0,0,9.8\n";
+  std::filesystem::remove(dir / "joints0/data.csv");
+  EXPECT_NE(error_of().find("joints0/data.csv missing or empty"), std::string::npos) << error_of();
   std::filesystem::remove_all(dir);
 }
 

@@ -131,7 +131,8 @@ struct RunResult {
   trajectory_estimator::ManagerCounters estimator;
   std::vector<trajectory_estimator::TrackEvent> events;  ///< every track's lifecycle, in frame order
   nav_fuser::NavDiagnostics nav;
-  std::size_t frames_unreadable = 0;  ///< images the dataset source skipped
+  std::size_t frames_unreadable = 0;    ///< images the dataset source skipped
+  std::vector<std::string> unreadable;  ///< why each was skipped ("unreadable or corrupt image PATH")
   std::size_t imu_samples = 0, joint_samples = 0;
   double ball_radius_m = 0.11;  ///< from the estimator physics
 };

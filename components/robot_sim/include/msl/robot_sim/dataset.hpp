@@ -24,7 +24,8 @@ struct RobotDataset {
       0;  ///< dataset time that maps to the deployment's time zero: first cam0 stamp, else first sample
 };
 
-/// Loads joints0 and imu0 of a dataset folder (either may be missing, not both); throws DatasetError.
+/// Loads joints0 and imu0 of a dataset folder; throws DatasetError naming the folder and the file when either
+/// is missing, empty or malformed.
 RobotDataset load_robot_dataset(const std::string& folder);
 
 }  // namespace msl::robot_sim
