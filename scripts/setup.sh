@@ -18,6 +18,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools zlib1g-dev libzstd-dev liblz4-dev
   chromium
   dpkg-dev file systemd openssl
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -38,14 +39,19 @@ fi
 # ccache: paths relative to the checkout, so another clone (CI) reuses what this one compiled.
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=true
 
+target=()
 case "$flavour" in
   release) dir=build/release; flags=(-DCMAKE_BUILD_TYPE=Release -DMSL_SANITIZE=OFF) ;;
   test) dir=build/test; flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMSL_SANITIZE=ON) ;;
-  *) echo "setup: unknown flavour '$flavour' (release | test)" >&2; exit 2 ;;
+  # libFuzzer targets only (clang, ASan + UBSan): tests/fuzz.
+  fuzz) dir=build/fuzz; target=(--target fuzzers)
+    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMSL_SANITIZE=ON -DMSL_FUZZ=ON -DCMAKE_C_COMPILER=clang
+           -DCMAKE_CXX_COMPILER=clang++) ;;
+  *) echo "setup: unknown flavour '$flavour' (release | test | fuzz)" >&2; exit 2 ;;
 esac
 if [ ! -f "$dir/build.ninja" ]; then
   cmake -S . -B "$dir" -G Ninja "${flags[@]}" >/dev/null
 fi
 # Progress and compiler messages on stderr; stdout carries only the build folder, for the calling script.
-cmake --build "$dir" -j"$(nproc)" >&2
+cmake --build "$dir" -j"$(nproc)" "${target[@]}" >&2
 echo "$dir"

@@ -13,6 +13,9 @@ foreach(component security common geometry robot_description dataset trajectory_
   endif()
 endforeach()
 
+# Fuzz targets (MSL_FUZZ, clang) or, in every other build, their seed and regression inputs replayed.
+add_subdirectory(fuzz)
+
 if(MSL_WITH_DDS)
   add_subdirectory(benchmarks/pipeline)
   add_subdirectory(interop)

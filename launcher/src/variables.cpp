@@ -44,7 +44,7 @@ Substitution substitute(const std::string& text, const VariableLookup& lookup) {
     if (const std::size_t colon = body.find(':'); colon != std::string::npos) {
       name = body.substr(0, colon);
       op = body.substr(colon, 2);
-      arg = body.substr(colon + 2);
+      arg = colon + 2 <= body.size() ? body.substr(colon + 2) : "";  // "${X:}" has no operator (fuzz crash)
       if (op != ":-" && op != ":?") {
         out.error = "unsupported '${" + body + "}' (use ${VAR}, ${VAR:-default} or ${VAR:?message})";
         return out;

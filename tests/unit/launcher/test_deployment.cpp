@@ -303,9 +303,9 @@ TEST(Variables, Syntax) {
   EXPECT_NE(substitute("${A:+x}", lookup).error, "");
   EXPECT_NE(substitute("${1A}", lookup).error, "");
   EXPECT_NE(substitute("${EMPTY:?needed}", lookup).error.find("needed"), std::string::npos);
+  EXPECT_NE(substitute("${A:}", lookup).error.find("unsupported"), std::string::npos);  // was a throw (fuzz)
 }
 
-}  // namespace
 TEST(Deployment, SecuritySectionReachesEveryProcessAsTheSros2Environment) {
   // GIVEN a deployment with a security section (keystore relative to the file).
   const auto r = parse(R"(name: s
@@ -335,4 +335,5 @@ processes:
             "dep.yaml:3: key 'security.strategy': 'enforce': expected Enforce or Permissive");
 }
 
+}  // namespace
 }  // namespace msl::launcher

@@ -1,0 +1,4 @@
+name: x
+namespace: ${NAMESPACE:}
+processes:
+  - {name: a, executable: /bin/true}
