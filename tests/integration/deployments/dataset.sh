@@ -18,8 +18,10 @@ grep -q "all 6 processes ended cleanly" "$work/launch.out" || fail "not every pr
 grep -q "required process camera_driver ended (exit code 0)" "$work/launch.out" ||
   fail "the run did not end at the end of the images"
 # The deployment's time base: robot_sim and the camera put the first image at time zero.
-time_zero=$(sed -nE 's/.*time zero ([0-9]+) ns.*/\1/p' "$work/log/robot_sim.log" | head -1)
-first_image=$(grep -v '^#' "$dataset/cam0/data.csv" | head -1 | cut -d, -f1)
+# (awk reads to the end: `| head -1` could SIGPIPE the writer, and pipefail would end the test without a word)
+time_zero=$(awk '!done && match($0, /time zero [0-9]+ ns/) { split(substr($0, RSTART, RLENGTH), w, " "); print w[3]; done = 1 }' \
+  "$work/log/robot_sim.log")
+first_image=$(awk -F, '!done && !/^#/ { print $1; done = 1 }' "$dataset/cam0/data.csv")
 [ -n "$time_zero" ] && [ -n "$first_image" ] || fail "no time zero in robot_sim.log"
 "$bin/msl-eval" "$dataset" --out "$work/eval" >"$work/eval.out" 2>&1 || fail "msl-eval: $(tail -3 "$work/eval.out")"
 "$bin/msl-export" "$work/dataset.mcap" --topic /ball/tracks --csv "$work/live.csv" >/dev/null ||

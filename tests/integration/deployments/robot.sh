@@ -33,7 +33,7 @@ peer_pid=
 cat "$work/peer.out"
 [ "$peer_rc" -eq 0 ] || fail "CycloneDDS peer exit $peer_rc"
 image0=$(sed -nE 's/.*first image stamp ([0-9]+) ns.*/\1/p' "$work/peer.out")
-first=$(grep -v '^#' "$work/recording/cam0/data.csv" | head -1 | cut -d, -f1)
+first=$(awk -F, '!done && !/^#/ { print $1; done = 1 }' "$work/recording/cam0/data.csv")  # no head: SIGPIPE + pipefail
 "$bin/msl-eval" "$work/recording" --out "$work/eval" >"$work/eval.out" 2>&1 || fail "msl-eval"
 "$bin/msl-export" "$work"/rec/robot-*.mcap --topic "$ns/ball/tracks" --csv "$work/live.csv" >/dev/null ||
   fail "msl-export of the robot recording"
