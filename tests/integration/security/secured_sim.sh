@@ -33,16 +33,17 @@ rec_pid=$!
 "$BIN/msl_player" --set node.domain_id="$DOMAIN" --set input="$TMP/open.mcap" --set loop=true \
   --set topics="[/robot/imu, /robot/joint_states, /ball/candidates]" >"$TMP/play.out" 2>&1 &
 play_pid=$!
-"$BIN/msl_cyclone_peer" "$DOMAIN" --images 1 --tracks 1 --odom 1 --publish-robot 28 --timeout 28 \
+"$BIN/msl_cyclone_peer" "$DOMAIN" --images 1 --tracks 1 --odom 1 --publish-robot 35 --timeout 35 \
   >"$TMP/peer.out" 2>&1 &
 peer_pid=$!
 sleep 1
 
 # Authentication adds up to a second per handshake that a busy participant misses (it is retried at the next
-# announcement): with 8 participants starting at once the last matched 5.3 s after launch in 1 of 3 runs, so
-# the scenario starts later than the default 5 s.
+# announcement), and the unauthenticated outsiders keep the secured participants busy with failing handshakes:
+# the last of 8 participants matched 5.3 s after launch in 1 of 3 runs without outsiders, and a run with them
+# lost the whole flight at 8 s in 1 of 6; the scenario starts 15 s after launch (0 frames lost in 3 of 3).
 timeout 120 "$BIN/msl-launch" "$sim" --set SCENARIO=$scenario --set domain_id="$DOMAIN" --set SECURITY=true \
-  --set START_MARGIN_S=8 \
+  --set START_MARGIN_S=15 \
   --set KEYSTORE="$TMP/keystore" --set RECORDING="$TMP/secured.mcap" --no-color >"$TMP/secured.log" 2>&1 ||
   { tail -30 "$TMP/secured.log"; fail "secured run failed"; }
 "$judge" "$BIN" "$SRC/config/scenarios/$scenario.yaml" "$TMP/secured.log" "secured" || fail "the secured run misses the limits"
