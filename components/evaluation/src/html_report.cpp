@@ -314,8 +314,7 @@ std::string html_report(const RunResult& run, const Metrics& m, const ReportOpti
     }
   // True ball, split into flight pieces for the plots (the resting ball is a dot).
   std::vector<std::vector<std::array<double, 4>>> flights_truth;
-  std::vector<const std::vector<BallTruth>*> truths{&run.ball_truth};
-  for (const auto& t : run.other_ball_truth) truths.push_back(&t);
+  const auto truths = ball_truths(run);
   for (const auto* truth : truths) {
     bool flying = false;
     for (const BallTruth& b : *truth) {

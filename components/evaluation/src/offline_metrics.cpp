@@ -99,8 +99,7 @@ Metrics compute_metrics(const RunResult& run, double match_radius_m) {
   m.match_radius_m = match_radius_m;
   m.has_truth = !run.ball_truth.empty();
   FlightEvaluator evaluator(match_radius_m, run.ball_radius_m);
-  std::vector<const std::vector<BallTruth>*> truths{&run.ball_truth};
-  for (const auto& t : run.other_ball_truth) truths.push_back(&t);
+  const auto truths = ball_truths(run);
   std::vector<std::size_t> next_truth(truths.size(), 0);
   const auto add_truth_through = [&](TimeNs stamp) {
     for (std::size_t ball = 0; ball < truths.size(); ++ball) {

@@ -137,6 +137,12 @@ std::optional<BallTruth> interpolate_truth(const std::vector<BallTruth>& truth, 
   return out;
 }
 
+std::vector<const std::vector<BallTruth>*> ball_truths(const RunResult& run) {
+  std::vector<const std::vector<BallTruth>*> out{&run.ball_truth};
+  for (const auto& t : run.other_ball_truth) out.push_back(&t);
+  return out;
+}
+
 RunResult run_dataset(const std::string& root, const OfflineConfig& config) {
   RunResult run;
   run.info = load_dataset_info(root);

@@ -137,6 +137,9 @@ struct RunResult {
   double ball_radius_m = 0.11;  ///< from the estimator physics
 };
 
+/// Every ball's truth, ball0 first (run.ball_truth, then run.other_ball_truth).
+std::vector<const std::vector<BallTruth>*> ball_truths(const RunResult& run);
+
 /// Runs detector, fuser and estimator over the whole dataset. Sensor samples are fed in stamp order
 /// (joints first at equal stamps) until the fuser's camera history reaches the frame stamp, as the live
 /// estimator waits for the pose at the image stamp. Throws DatasetError.
