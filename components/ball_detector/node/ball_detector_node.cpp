@@ -89,29 +89,17 @@ BallDetectorNode::BallDetectorNode(runtime::Node& node, const NodeConfig& config
 void BallDetectorNode::on_camera_info(const sensor_msgs::msg::CameraInfo& info) {
   auto& diag = node_.diagnostics();
   diag.increment("camera_info_received");
-  const auto& k = info.k();
-  const std::string& model = info.distortion_model();
-  const bool known_model = model.empty() || model == "plumb_bob" || model == "rational_polynomial";
-  bool finite = true;
-  for (const double v : k) finite = finite && std::isfinite(v);
-  for (const double v : info.d()) finite = finite && std::isfinite(v);
-  // rational_polynomial is accepted only when its extra coefficients are zero (then it is plumb_bob).
-  bool extra = false;
-  for (std::size_t i = 5; i < info.d().size(); ++i) extra = extra || info.d()[i] != 0.0;
-  if (!finite || !(k[0] > 0 && k[4] > 0) || info.width() == 0 || info.height() == 0 || !known_model ||
-      extra) {
+  const std::vector<double> d(info.d().begin(), info.d().end());
+  auto checked =
+      geometry::camera_from_info(info.width(), info.height(), info.k(), d, info.distortion_model());
+  if (!checked.camera) {
     diag.increment("camera_info_rejected");
-    node_.log().warn("camera_info without a usable K, size or plumb_bob distortion ('" + model +
-                     "'): ignored, uncalibrated fit");
+    node_.log().warn("camera_info ignored (" + checked.reason + "): uncalibrated fit");
     return;
   }
-  std::vector<double> d(info.d().begin(), info.d().end());
-  d.resize(5, 0.0);
+  const auto& k = info.k();
   const bool first = !detector_.camera();
-  detector_.set_camera(geometry::PinholeCamera(
-      geometry::CameraIntrinsics{k[0], k[4], k[2], k[5], static_cast<int>(info.width()),
-                                 static_cast<int>(info.height())},
-      geometry::RadTanDistortion{d[0], d[1], d[2], d[3], d[4]}));
+  detector_.set_camera(*checked.camera);
   diag.set("camera_model", std::to_string(info.width()) + "x" + std::to_string(info.height()) + " fx " +
                                std::to_string(k[0]) + " k1 " + std::to_string(d[0]));
   if (first) {

@@ -1,6 +1,7 @@
 #include "msl/geometry/camera_model.hpp"
 
 #include <cmath>
+#include <string>
 
 #include <Eigen/LU>
 
@@ -77,6 +78,48 @@ bool PinholeCamera::in_image(const Eigen::Vector2d& pixel, double margin_px) con
   return pixel.allFinite() && pixel.x() >= -0.5 + margin_px && pixel.y() >= -0.5 + margin_px &&
          pixel.x() <= intrinsics_.width_px - 0.5 - margin_px &&
          pixel.y() <= intrinsics_.height_px - 0.5 - margin_px;
+}
+
+CameraFromInfo camera_from_info(std::uint32_t width, std::uint32_t height, const std::array<double, 9>& k,
+                                const std::vector<double>& d, const std::string& distortion_model) {
+  constexpr std::uint32_t kMaxSidePx = 16384;
+  CameraFromInfo out;
+  if (width == 0 || height == 0 || width > kMaxSidePx || height > kMaxSidePx) {
+    out.reason = "image size " + std::to_string(width) + "x" + std::to_string(height) + " outside 1.." +
+                 std::to_string(kMaxSidePx);
+    return out;
+  }
+  for (const double v : k) {
+    if (!std::isfinite(v)) {
+      out.reason = "K is not finite";
+      return out;
+    }
+  }
+  if (!(k[0] > 0 && k[4] > 0)) {
+    out.reason = "K has fx or fy <= 0";
+    return out;
+  }
+  const std::string& m = distortion_model;
+  if (!(m.empty() || m == "plumb_bob" || m == "rational_polynomial")) {
+    out.reason = "distortion model '" + m + "' is not plumb_bob";
+    return out;
+  }
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    if (!std::isfinite(d[i])) {
+      out.reason = "D is not finite";
+      return out;
+    }
+    if (i >= 5 && d[i] != 0.0) {
+      out.reason = "D has non-zero terms past the fifth (" + m + ")";
+      return out;
+    }
+  }
+  std::array<double, 5> c{};
+  for (std::size_t i = 0; i < d.size() && i < c.size(); ++i) c[i] = d[i];
+  out.camera = PinholeCamera(
+      CameraIntrinsics{k[0], k[4], k[2], k[5], static_cast<int>(width), static_cast<int>(height)},
+      RadTanDistortion{c[0], c[1], c[2], c[3], c[4]});
+  return out;
 }
 
 }  // namespace msl::geometry

@@ -113,20 +113,17 @@ EstimatorNode::EstimatorNode(runtime::Node& node, const EstimatorParams& core,
 
   node_.create_subscription<sensor_msgs::msg::CameraInfoPubSubType>(
       topics::kCameraInfo, [this](const sensor_msgs::msg::CameraInfo& info, const runtime::SampleMeta&) {
-        const auto& k = info.k();
-        if (!(k[0] > 0 && k[4] > 0) || info.width() == 0 || info.height() == 0) {
+        const std::vector<double> d(info.d().begin(), info.d().end());
+        auto checked =
+            geometry::camera_from_info(info.width(), info.height(), info.k(), d, info.distortion_model());
+        if (!checked.camera) {
           node_.diagnostics().increment("camera_info_rejected");
-          node_.log().warn("camera_info without a usable K or size: ignored");
+          node_.log().warn("camera_info ignored: " + checked.reason);
           return;
         }
-        std::vector<double> d(info.d().begin(), info.d().end());
-        d.resize(5, 0.0);
         const bool first = !camera_;
-        camera_ = geometry::PinholeCamera(
-            geometry::CameraIntrinsics{k[0], k[4], k[2], k[5], static_cast<int>(info.width()),
-                                       static_cast<int>(info.height())},
-            geometry::RadTanDistortion{d[0], d[1], d[2], d[3], d[4]});
-        if (first) node_.log().info("camera model from camera_info: fx " + std::to_string(k[0]));
+        camera_ = *checked.camera;
+        if (first) node_.log().info("camera model from camera_info: fx " + std::to_string(info.k()[0]));
       });
 
   if (settings_.pose_source == "tf") {

@@ -1,5 +1,8 @@
 // Camera model against OpenCV (cv::projectPoints, cv::undistortPoints) on a 640x480 f = 554 px camera with
 // distortion; random points with fixed seed 42.
+#include <array>
+#include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -94,6 +97,32 @@ TEST(CameraModel, RejectsBadInput) {
   const auto ray = cam.pixel_to_ray(Eigen::Vector2d(322.0, 238.0));
   ASSERT_TRUE(ray.has_value());
   EXPECT_NEAR((*ray - Eigen::Vector3d::UnitZ()).norm(), 0.0, 1e-12);
+}
+
+TEST(CameraFromInfo, AcceptsPlumbBobAndNamesEachBadField) {
+  const std::array<double, 9> k{500, 0, 320, 0, 510, 240, 0, 0, 1};
+  const std::vector<double> d{-0.1, 0.01, 0.001, 0.002, 0.0};
+  const auto ok = camera_from_info(640, 480, k, d, "plumb_bob");
+  ASSERT_TRUE(ok.camera) << ok.reason;
+  EXPECT_EQ(ok.camera->intrinsics().fy_px, 510);
+  EXPECT_EQ(ok.camera->intrinsics().cy_px, 240);
+  EXPECT_EQ(ok.camera->distortion().p2, 0.002);
+  EXPECT_TRUE(camera_from_info(640, 480, k, {}, "").camera);
+  EXPECT_TRUE(camera_from_info(640, 480, k, {-0.1, 0.01, 0, 0, 0, 0, 0, 0}, "rational_polynomial").camera);
+
+  auto bad_k = k;
+  bad_k[2] = std::nan("");
+  EXPECT_EQ(camera_from_info(640, 480, bad_k, d, "plumb_bob").reason, "K is not finite");
+  bad_k = k;
+  bad_k[4] = 0;
+  EXPECT_EQ(camera_from_info(640, 480, bad_k, d, "plumb_bob").reason, "K has fx or fy <= 0");
+  EXPECT_EQ(camera_from_info(0, 480, k, d, "plumb_bob").reason, "image size 0x480 outside 1..16384");
+  EXPECT_FALSE(camera_from_info(640, 4000000000u, k, d, "plumb_bob").camera);
+  EXPECT_EQ(camera_from_info(640, 480, k, d, "equidistant").reason,
+            "distortion model 'equidistant' is not plumb_bob");
+  EXPECT_EQ(camera_from_info(640, 480, k, {0, 0, 0, 0, std::numeric_limits<double>::infinity()}, "").reason,
+            "D is not finite");
+  EXPECT_FALSE(camera_from_info(640, 480, k, {0, 0, 0, 0, 0, 0.5}, "rational_polynomial").camera);
 }
 
 }  // namespace

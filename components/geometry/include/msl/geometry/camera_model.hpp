@@ -3,7 +3,11 @@
 // the top-left pixel (OpenCV convention).
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -64,5 +68,17 @@ class PinholeCamera {
   CameraIntrinsics intrinsics_{};
   RadTanDistortion distortion_{};
 };
+
+/// The camera of a sensor_msgs/CameraInfo, or none and why.
+struct CameraFromInfo {
+  std::optional<PinholeCamera> camera;
+  std::string reason;  ///< empty when camera is set
+};
+
+/// Checks a CameraInfo's fields as a node receives them: size 1..16384 px, K (row-major 3x3) finite with
+/// fx, fy > 0, D finite, distortion model plumb_bob (or empty, or rational_polynomial whose terms past the
+/// fifth are zero: then it is plumb_bob). Missing D terms are zero.
+CameraFromInfo camera_from_info(std::uint32_t width, std::uint32_t height, const std::array<double, 9>& k,
+                                const std::vector<double>& d, const std::string& distortion_model);
 
 }  // namespace msl::geometry
