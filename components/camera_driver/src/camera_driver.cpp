@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -241,33 +243,39 @@ class V4l2Source : public FrameSource {
 
 CameraCalibration load_opencv_calibration(const std::string& path) {
   if (!fs::exists(path)) throw SourceError("calibration: no such file " + path);
-  cv::FileStorage fsf;
+  // OpenCV throws from open() and from every read of a node of the wrong kind.
+  CameraCalibration c;
   try {
-    fsf.open(path, cv::FileStorage::READ);
+    cv::FileStorage fsf(path, cv::FileStorage::READ);
+    if (!fsf.isOpened()) throw SourceError("calibration: cannot open " + path);
+    cv::Mat k, d;
+    fsf["camera_matrix"] >> k;
+    fsf["distortion_coefficients"] >> d;
+    if (k.rows != 3 || k.cols != 3 || k.channels() != 1)
+      throw SourceError("calibration: " + path + ": camera_matrix must be 3x3");
+    fsf["image_width"] >> c.width;
+    fsf["image_height"] >> c.height;
+    k.convertTo(k, CV_64F);
+    c.fx = k.at<double>(0, 0);
+    c.fy = k.at<double>(1, 1);
+    c.cx = k.at<double>(0, 2);
+    c.cy = k.at<double>(1, 2);
+    c.distortion.assign(5, 0.0);
+    if (!d.empty()) {
+      d.convertTo(d, CV_64F);
+      const int n = std::min<int>(5, static_cast<int>(d.total() * d.channels()));
+      for (int i = 0; i < n; ++i) c.distortion[i] = d.ptr<double>()[i];
+    }
   } catch (const cv::Exception& e) {
     throw SourceError("calibration: cannot parse " + path + ": " + e.what());
   }
-  if (!fsf.isOpened()) throw SourceError("calibration: cannot open " + path);
-  cv::Mat k, d;
-  fsf["camera_matrix"] >> k;
-  fsf["distortion_coefficients"] >> d;
-  if (k.rows != 3 || k.cols != 3) throw SourceError("calibration: " + path + ": camera_matrix must be 3x3");
-  CameraCalibration c;
-  fsf["image_width"] >> c.width;
-  fsf["image_height"] >> c.height;
-  k.convertTo(k, CV_64F);
-  c.fx = k.at<double>(0, 0);
-  c.fy = k.at<double>(1, 1);
-  c.cx = k.at<double>(0, 2);
-  c.cy = k.at<double>(1, 2);
-  c.distortion.assign(5, 0.0);
-  if (!d.empty()) {
-    d.convertTo(d, CV_64F);
-    for (int i = 0; i < std::min<int>(5, static_cast<int>(d.total())); ++i) c.distortion[i] = d.at<double>(i);
-  }
-  if (c.width <= 0 || c.height <= 0 || c.fx <= 0 || c.fy <= 0) {
+  if (c.width <= 0 || c.height <= 0 || !(c.fx > 0) || !(c.fy > 0)) {
     throw SourceError("calibration: " + path + ": image size and focal lengths must be positive");
   }
+  bool finite = std::isfinite(c.fx) && std::isfinite(c.fy) && std::isfinite(c.cx) && std::isfinite(c.cy);
+  for (const double v : c.distortion) finite = finite && std::isfinite(v);
+  if (!finite)
+    throw SourceError("calibration: " + path + ": camera_matrix or distortion_coefficients not finite");
   return c;
 }
 

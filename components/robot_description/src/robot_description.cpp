@@ -108,6 +108,12 @@ std::optional<YAML::Node> load_sensor_yaml(const fs::path& path, bool required) 
 
 template <typename T>
 std::optional<T> get(const YAML::Node& y, const char* key, const fs::path& file) {
+  if (!y.IsDefined() || y.IsNull()) return std::nullopt;
+  if (!y.IsMap()) {
+    throw DescriptionError(
+        file.string() + ":" + std::to_string(y.Mark().line + 1) + ": expected 'key: value' lines, found " +
+        (y.IsSequence() ? "a list" : "'" + y.Scalar() + "'") + " (looking for '" + key + "')");
+  }
   if (!y[key]) return std::nullopt;
   try {
     return y[key].as<T>();
@@ -191,12 +197,24 @@ Camera read_camera_sensor_yaml(const std::string& path, bool* has_mount) {
   if (auto v = get<double>(cam, "rate_hz", cam_yaml)) c.rate_hz = *v;
   std::array<double, 2> resolution{static_cast<double>(c.width_px), static_cast<double>(c.height_px)};
   get_array(cam, "resolution", cam_yaml, &resolution, 2);
+  for (const double side : resolution) {
+    if (!(side >= 1 && side <= 16384) || side != std::floor(side))
+      throw DescriptionError(cam_yaml.string() +
+                             ": key 'resolution': needs two whole numbers of pixels in 1..16384");
+  }
   c.width_px = static_cast<int>(resolution[0]);
   c.height_px = static_cast<int>(resolution[1]);
   if (!cam["intrinsics"])
     throw DescriptionError(cam_yaml.string() + ": key 'intrinsics': required (fx fy cx cy)");
   get_array(cam, "intrinsics", cam_yaml, &c.intrinsics, 4);
+  if (!(c.intrinsics[0] > 0 && c.intrinsics[1] > 0) ||
+      !std::isfinite(c.intrinsics[0] + c.intrinsics[1] + c.intrinsics[2] + c.intrinsics[3]))
+    throw DescriptionError(cam_yaml.string() + ": key 'intrinsics': fx, fy must be > 0 and all four finite");
   if (cam["distortion_coefficients"]) get_array(cam, "distortion_coefficients", cam_yaml, &c.distortion, 4);
+  for (const double k : c.distortion) {
+    if (!std::isfinite(k))
+      throw DescriptionError(cam_yaml.string() + ": key 'distortion_coefficients': not finite");
+  }
   if (has_mount) *has_mount = static_cast<bool>(cam["T_BS"]);
   if (cam["T_BS"]) {
     const auto data = get<std::vector<double>>(cam["T_BS"], "data", cam_yaml);
@@ -258,11 +276,12 @@ RobotDescription read_dataset_description(const std::string& root) {
   return r;
 }
 
-void write_dataset_description(const RobotDescription& r, const std::string& root, const DatasetFileNotes& n) {
+void write_dataset_description(const RobotDescription& r, const std::string& root,
+                               const DatasetFileNotes& n) {
   const fs::path dir(root);
   std::error_code ec;
   for (const char* sub : {"cam0", "joints0", "imu0"}) fs::create_directories(dir / sub, ec);
-  const auto head = [&n](std::ostream& y, const std::vector<std::string>& lines) {
+  const auto head = [](std::ostream& y, const std::vector<std::string>& lines) {
     y << "%YAML:1.0\n";
     for (const auto& l : lines) y << "# " << l << "\n";
   };
@@ -291,7 +310,8 @@ void write_dataset_description(const RobotDescription& r, const std::string& roo
     auto y = open_out(dir / "imu0/sensor.yaml");
     head(y, n.imu0);
     y << "sensor_type: imu\n"
-      << comment << "rate_hz: " << r.imu.rate_hz << "\ngyroscope_noise_density: " << r.imu.gyroscope_noise_density
+      << comment << "rate_hz: " << r.imu.rate_hz
+      << "\ngyroscope_noise_density: " << r.imu.gyroscope_noise_density
       << "\ngyroscope_random_walk: " << r.imu.gyroscope_random_walk << "\n";
     if (n.accelerometer_noise_known)
       y << "accelerometer_noise_density: " << r.imu.accelerometer_noise_density << "\n";

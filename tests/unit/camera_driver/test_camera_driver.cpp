@@ -71,6 +71,36 @@ TEST(SyntheticSource, PrerenderStopsWhenCancelled) {
   EXPECT_EQ(polls, 4);  // three frames rendered, then it stops instead of rendering the whole scenario
 }
 
+// Found by fuzz_camera_info: a node of the wrong kind threw cv::Exception past the loader, and a NaN
+// focal length passed the "positive" check.
+TEST(Calibration, MalformedOpenCvFilesAreSourceErrorsNamingTheFile) {
+  const fs::path p = fs::temp_directory_path() / "msl_camera_driver_bad_calib.yaml";
+  const auto error_of = [&](const std::string& text) -> std::string {
+    std::ofstream(p) << text;
+    try {
+      cd::load_opencv_calibration(p.string());
+    } catch (const cd::SourceError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string matrix = "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n  data: [";
+  EXPECT_NE(error_of("%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n" + matrix +
+                     ".nan, 0, 320, 0, 500, 240, 0, 0, 1]\n")
+                .find(p.string() + ": image size and focal lengths must be positive"),
+            std::string::npos);
+  EXPECT_NE(error_of("%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n" + matrix +
+                     "500, 0, .inf, 0, 500, 240, 0, 0, 1]\n")
+                .find("not finite"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of("%YAML:1.0\n---\nimage_width: [1, 2]\n" + matrix + "500, 0, 320, 0, 500, 240, 0, 0, 1]\n")
+          .find(p.string()),
+      std::string::npos);
+  EXPECT_NE(error_of("%YAML:1.0\n---\ncamera_matrix: 3\n").find(p.string()), std::string::npos);
+  fs::remove(p);
+}
+
 TEST(Calibration, OpenCvYamlAndStartupErrors) {
   const fs::path p = fs::temp_directory_path() / "msl_camera_driver_calib.yaml";
   {

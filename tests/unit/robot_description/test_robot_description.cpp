@@ -103,6 +103,35 @@ TEST(RobotDescription, BadFilesNameFileLineAndKey) {
   EXPECT_NE(error_of("/nonexistent/robot.yaml").find("no such robot description"), std::string::npos);
 }
 
+// Found by fuzz_dataset: a sensor.yaml that is one scalar threw YAML::BadSubscript past the reader.
+TEST(RobotDescription, MalformedCameraSensorYamlNamesTheFile) {
+  const auto error_of = [](const std::string& path) -> std::string {
+    try {
+      rd::read_camera_sensor_yaml(path);
+    } catch (const rd::DescriptionError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string scalar = write("msl_cam_scalar.yaml", "just text\n");
+  EXPECT_NE(error_of(scalar).find(scalar + ":1: expected 'key: value' lines"), std::string::npos)
+      << error_of(scalar);
+  const std::string list = write("msl_cam_list.yaml", "- 1\n- 2\n");
+  EXPECT_NE(error_of(list).find("found a list"), std::string::npos) << error_of(list);
+  const std::string half =
+      write("msl_cam_half_pixel.yaml", "resolution: [640.5, 480]\nintrinsics: [500, 500, 320, 240]\n");
+  EXPECT_NE(error_of(half).find("key 'resolution': needs two whole numbers"), std::string::npos)
+      << error_of(half);
+  const std::string nan =
+      write("msl_cam_nan.yaml", "resolution: [640, 480]\nintrinsics: [.nan, 500, 320, 240]\n");
+  EXPECT_NE(error_of(nan).find("key 'intrinsics': fx, fy must be > 0"), std::string::npos) << error_of(nan);
+  const std::string inf = write("msl_cam_inf_k1.yaml",
+                                "resolution: [640, 480]\nintrinsics: [500, 500, 320, 240]\n"
+                                "distortion_coefficients: [.inf, 0, 0, 0]\n");
+  EXPECT_NE(error_of(inf).find("key 'distortion_coefficients': not finite"), std::string::npos)
+      << error_of(inf);
+}
+
 TEST(RobotDescription, ForeignDatasetSensorFiles) {
   const std::string root = std::string(MSL_SOURCE_DIR) + "/../shared/datasets/keeper_lob_s101";
   if (!fs::exists(root + "/cam0/sensor.yaml")) GTEST_SKIP() << "no " << root;
