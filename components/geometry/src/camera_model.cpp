@@ -70,8 +70,11 @@ std::optional<Eigen::Vector2d> PinholeCamera::project(const Eigen::Vector3d& p_c
   if (!p_camera.allFinite() || p_camera.z() <= min_depth_m) return std::nullopt;
   const Eigen::Vector2d xn(p_camera.x() / p_camera.z(), p_camera.y() / p_camera.z());
   const Eigen::Vector2d xd = distort_normalized(xn);
-  return Eigen::Vector2d(intrinsics_.fx_px * xd.x() + intrinsics_.cx_px,
-                         intrinsics_.fy_px * xd.y() + intrinsics_.cy_px);
+  const Eigen::Vector2d pixel(intrinsics_.fx_px * xd.x() + intrinsics_.cx_px,
+                              intrinsics_.fy_px * xd.y() + intrinsics_.cy_px);
+  // Far off-axis points overflow the distortion polynomial.
+  if (!pixel.allFinite()) return std::nullopt;
+  return pixel;
 }
 
 bool PinholeCamera::in_image(const Eigen::Vector2d& pixel, double margin_px) const {

@@ -9,7 +9,7 @@ PoseHistory::PoseHistory(const PoseHistoryParams& params) : params_(params) {
 }
 
 PoseInsertStatus PoseHistory::insert(TimeNs stamp, const Pose3& pose) {
-  if (!pose.is_valid()) {
+  if (!pose.is_valid() || !stamp_in_range(stamp)) {
     ++counters_.rejected_non_finite;
     return PoseInsertStatus::kNonFinite;
   }
@@ -39,6 +39,10 @@ std::optional<TimeNs> PoseHistory::newest_stamp() const {
 PoseLookup PoseHistory::lookup_with_status(TimeNs stamp) const {
   PoseLookup out;
   if (samples_.empty()) return out;
+  if (!stamp_in_range(stamp)) {
+    out.status = stamp < 0 ? PoseLookupStatus::kTooOld : PoseLookupStatus::kTooNew;
+    return out;
+  }
   const TimeNs max_gap = from_seconds(params_.max_gap_s);
   const TimeNs max_extra = from_seconds(params_.max_extrapolation_s);
   const auto pose_between = [&](const Sample& a, const Sample& b) {

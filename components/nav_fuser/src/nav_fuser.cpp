@@ -107,7 +107,7 @@ void NavFuser::start_timeline(TimeNs stamp) {
 
 InputStatus NavFuser::add_imu(const ImuSample& sample) {
   ++diagnostics_.imu_received;
-  if (!std::isfinite(sample.gyro_radps.z())) {
+  if (!std::isfinite(sample.gyro_radps.z()) || !stamp_in_range(sample.stamp)) {
     ++diagnostics_.rejected_non_finite;
     return InputStatus::kNonFinite;
   }
@@ -120,7 +120,7 @@ InputStatus NavFuser::add_imu(const ImuSample& sample) {
 InputStatus NavFuser::add_joints(const JointSample& sample) {
   ++diagnostics_.joints_received;
   if (!std::isfinite(sample.left_wheel_rad) || !std::isfinite(sample.right_wheel_rad) ||
-      !std::isfinite(sample.kicker_rad)) {
+      !std::isfinite(sample.kicker_rad) || !stamp_in_range(sample.stamp)) {
     ++diagnostics_.rejected_non_finite;
     return InputStatus::kNonFinite;
   }

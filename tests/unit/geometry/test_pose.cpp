@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "msl/geometry/pose.hpp"
 #include "msl/geometry/pose_history.hpp"
 
@@ -102,6 +104,21 @@ TEST(PoseHistory, RejectsOutOfOrderAndNonFiniteAndEvictsOldest) {
   EXPECT_EQ(h.counters().rejected_out_of_order, 2u);
   EXPECT_EQ(h.counters().rejected_non_finite, 2u);
   EXPECT_EQ(h.counters().evicted, 2u);
+}
+
+// Found by fuzz_nav_fuser: a lookup near INT64_MIN overflowed the stamp difference (UB).
+TEST(PoseHistory, StampsBeyondAnyRosTimeAreRejectedAndNeverOverflow) {
+  PoseHistory h;
+  EXPECT_EQ(h.insert(std::numeric_limits<TimeNs>::max(), Pose3()), PoseInsertStatus::kNonFinite);
+  EXPECT_EQ(h.insert(1'700'000'000'000'000'000, Pose3()), PoseInsertStatus::kAccepted);
+  EXPECT_EQ(h.lookup_with_status(std::numeric_limits<TimeNs>::min()).status, PoseLookupStatus::kTooOld);
+  EXPECT_EQ(h.lookup_with_status(std::numeric_limits<TimeNs>::max()).status, PoseLookupStatus::kTooNew);
+  EXPECT_EQ(h.insert(1'700'000'000'010'000'000, Pose3()), PoseInsertStatus::kAccepted);
+  EXPECT_FALSE(h.lookup(-kMaxStampNs - 1));
+  EXPECT_EQ(h.counters().rejected_non_finite, 1u);
+  // The extremes a ROS 2 Time carries (int32 seconds) are inside the range.
+  EXPECT_TRUE(stamp_in_range(std::int64_t{2147483647} * kNsPerSecond + 999'999'999));
+  EXPECT_TRUE(stamp_in_range(std::int64_t{-2147483648} * kNsPerSecond));
 }
 
 }  // namespace

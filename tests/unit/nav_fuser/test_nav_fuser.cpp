@@ -11,6 +11,8 @@
 #include "msl/geometry/pose.hpp"
 #include "msl/nav_fuser/nav_fuser.hpp"
 
+#include <limits>
+
 namespace msl::nav_fuser {
 namespace {
 
@@ -326,6 +328,21 @@ TEST(NavFuserCamera, CameraPoseAtImageStamps) {
   EXPECT_LT(max_pos, 0.3);
   EXPECT_LT(max_ang, 1.0);
   EXPECT_GE(to_seconds(newest - *fuser.camera_history().oldest_stamp()), 2.5);
+}
+
+// Found by fuzz_nav_fuser: stamps no ROS 2 Time can carry overflowed stamp differences downstream.
+TEST(NavFuserInput, StampsOutsideAnyRosTimeAreRejectedAsNonFinite) {
+  NavFuser fuser;
+  ImuSample imu;
+  imu.stamp = std::numeric_limits<TimeNs>::min();
+  EXPECT_EQ(fuser.add_imu(imu), InputStatus::kNonFinite);
+  JointSample joints;
+  joints.stamp = kMaxStampNs + 1;
+  EXPECT_EQ(fuser.add_joints(joints), InputStatus::kNonFinite);
+  imu.stamp = joints.stamp = 1'700'000'000'000'000'000;
+  EXPECT_EQ(fuser.add_joints(joints), InputStatus::kAccepted);
+  EXPECT_EQ(fuser.add_imu(imu), InputStatus::kAccepted);
+  EXPECT_EQ(fuser.diagnostics().rejected_non_finite, 2u);
 }
 
 }  // namespace

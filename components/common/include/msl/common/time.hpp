@@ -11,6 +11,11 @@ using TimeNs = std::int64_t;
 
 constexpr TimeNs kNsPerSecond = 1'000'000'000;
 
+/// Every stamp a ROS 2 Time can carry (int32 seconds) lies within +-kMaxStampNs, and the difference of two
+/// such stamps never overflows: inputs outside it are rejected where they enter.
+constexpr TimeNs kMaxStampNs = TimeNs{1} << 61;
+constexpr bool stamp_in_range(TimeNs t) { return t >= -kMaxStampNs && t <= kMaxStampNs; }
+
 /// Seconds (double) of a duration in ns.
 constexpr double to_seconds(TimeNs t) { return static_cast<double>(t) * 1e-9; }
 

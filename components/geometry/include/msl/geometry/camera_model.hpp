@@ -58,7 +58,8 @@ class PinholeCamera {
   std::optional<Eigen::Vector3d> pixel_to_ray(const Eigen::Vector2d& pixel) const;
 
   /// Distorted pixel of a 3-D point in the camera optical frame [m]; none if the point is not in front of the
-  /// camera (z <= min_depth_m) or not finite. The pixel may lie outside the image (see in_image).
+  /// camera (z <= min_depth_m), not finite, or so far off-axis that the distortion overflows. The pixel may
+  /// lie outside the image (see in_image).
   std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& p_camera, double min_depth_m = 1e-6) const;
 
   /// True if the pixel lies inside the image, at least margin_px from its border.

@@ -29,7 +29,7 @@ enum class PoseLookupStatus { kOk, kEmpty, kTooOld, kTooNew, kGapTooLarge };
 struct PoseHistoryCounters {
   std::uint64_t accepted = 0;
   std::uint64_t rejected_out_of_order = 0;  ///< stamp <= newest stamp
-  std::uint64_t rejected_non_finite = 0;    ///< NaN/inf or non-unit quaternion
+  std::uint64_t rejected_non_finite = 0;    ///< NaN/inf, non-unit quaternion or stamp out of range
   std::uint64_t evicted = 0;                ///< dropped because the buffer was full
 };
 

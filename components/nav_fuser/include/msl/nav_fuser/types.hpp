@@ -31,7 +31,7 @@ struct JointSample {
 /// Why a sample was not queued.
 enum class InputStatus {
   kAccepted,
-  kNonFinite,   ///< NaN / inf in a fused field
+  kNonFinite,   ///< NaN / inf in a fused field, or a stamp outside +-kMaxStampNs
   kStale,       ///< older than the newest sample received by more than input.max_age_s
   kOutOfOrder,  ///< at or before the filter time (already fused past it) or a duplicate stamp
   kTimeJump,    ///< more than input.max_forward_jump_s ahead of the newest sample
