@@ -209,7 +209,7 @@ Node::Node(NodeOptions options)
   {
     // rmw's graph topic: raw DDS name, reliable, transient local, keep last 1 (late joiners get the latest).
     auto* topic = find_or_create_topic("ros_discovery_info",
-                                       std::make_unique<rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType>());
+                                       std::make_unique<ReceivedType<rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType>>());
     dds::DataWriterQos q = publisher_->get_default_datawriter_qos();
     apply(Qos{Reliability::kReliable, Durability::kTransientLocal, 1}, q);
     graph_writer_ = publisher_->create_datawriter(topic, q);

@@ -44,6 +44,7 @@
 #include <memory>
 #include <set>
 
+#include "msl/common/node.hpp"
 #include "msl/common/ros_time.hpp"
 #include "msl/common/topics.hpp"
 
@@ -131,6 +132,38 @@ TEST(Names, RosTimeRoundTrips) {
   }
   EXPECT_EQ(msl::runtime::to_ros_time(-1).sec(), -1);
   EXPECT_EQ(msl::runtime::to_ros_time(-1).nanosec(), 999'999'999u);
+}
+
+// Found by fuzz_cdr: the generated deserialize let fastcdr's BadParamException (a bool byte of 2) escape,
+// which terminated a node from inside take_next_sample. The registered type drops the sample instead.
+TEST(ReceivedType, AMalformedPayloadIsADroppedSampleNotAnException) {
+  msl::runtime::ReceivedType<msl_msgs::msg::BallTrackArrayPubSubType> type;
+  msl_msgs::msg::BallTrackArrayPubSubType raw;
+  const auto serialized = [&](bool has_impact) {
+    msl_msgs::msg::BallTrackArray tracks;
+    tracks.tracks().resize(1);
+    tracks.tracks()[0].has_impact(has_impact);
+    auto payload = std::make_unique<eprosima::fastrtps::rtps::SerializedPayload_t>(
+        type.getSerializedSizeProvider(&tracks)());
+    EXPECT_TRUE(type.serialize(&tracks, payload.get()));
+    return payload;
+  };
+  auto payload = serialized(true);
+  const auto reference = serialized(false);
+  ASSERT_EQ(payload->length, reference->length);
+  std::uint32_t bool_at = 0;
+  for (std::uint32_t i = 0; i < payload->length; ++i)
+    if (payload->data[i] != reference->data[i]) bool_at = i;
+  ASSERT_GT(bool_at, 4u);
+  msl_msgs::msg::BallTrackArray back;
+  ASSERT_TRUE(type.deserialize(payload.get(), &back));
+  EXPECT_TRUE(back.tracks().at(0).has_impact());
+  payload->data[bool_at] = 2;
+  EXPECT_ANY_THROW(raw.deserialize(payload.get(), &back));
+  EXPECT_FALSE(type.deserialize(payload.get(), &back));
+  payload->data[bool_at] = 1;
+  payload->data[1] = 0x7f;  // an encapsulation that is not CDR
+  EXPECT_FALSE(type.deserialize(payload.get(), &back));
 }
 
 }  // namespace

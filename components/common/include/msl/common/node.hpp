@@ -103,6 +103,22 @@ class Diagnostics {
   friend class Node;
 };
 
+/// The type support a node registers for PubSubType. fastddsgen's deserialize catches only fastcdr's
+/// NotEnoughMemoryException: any other malformed payload from the network (a bool byte of 2, an unknown
+/// encapsulation, a sequence longer than memory) threw out of take_next_sample and terminated the node. Here
+/// it is a dropped sample, as Fast DDS drops every sample that does not deserialize.
+template <class PubSubType>
+class ReceivedType : public PubSubType {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return PubSubType::deserialize(payload, data);
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+};
+
 /// Metadata of a received sample.
 struct SampleMeta {
   TimeNs source_time = 0;     ///< writer's source timestamp
@@ -145,7 +161,7 @@ class Node {
   /// A publisher on ROS topic `name` (under the node namespace) with the topic's QoS.
   template <class PubSubType>
   std::shared_ptr<Publisher<PubSubType>> create_publisher(const std::string& name, const Qos& qos) {
-    auto* writer = make_writer(name, qos, std::make_unique<PubSubType>());
+    auto* writer = make_writer(name, qos, std::make_unique<ReceivedType<PubSubType>>());
     return std::make_shared<Publisher<PubSubType>>(writer);
   }
   template <class PubSubType>
@@ -159,7 +175,7 @@ class Node {
       const std::string& name, const Qos& qos,
       std::function<void(const typename PubSubType::type&, const SampleMeta&)> callback) {
     auto sub = std::make_unique<TypedSubscription<PubSubType>>(std::move(callback));
-    sub->reader = make_reader(name, qos, std::make_unique<PubSubType>());
+    sub->reader = make_reader(name, qos, std::make_unique<ReceivedType<PubSubType>>());
     add_subscription(std::move(sub));
   }
   template <class PubSubType>
