@@ -4,23 +4,38 @@
 # and the crashes found (regressions/<target>) through replay_main.cpp, so a fixed crash stays fixed.
 set(fuzz_here ${CMAKE_CURRENT_SOURCE_DIR})
 set(FUZZ_SECONDS 20 CACHE STRING "how long each fuzz test runs [s]")
+# name:library:... (a target is built only when its libraries are).
+set(fuzz_candidates
+    "mcap_reader:msl_recorder_core"
+    "params:msl_params"
+    "deployment:msl_launch_core"
+    "dataset:msl_dataset:msl_robot_description:msl_robot_sim_core"
+    "camera_info:msl_geometry:msl_camera_driver_core:msl_robot_description"
+    "detector:msl_ball_detector_core"
+    "nav_fuser:msl_nav_fuser_core"
+    "estimator:msl_trajectory_estimator_core"
+    "cdr:msl_runtime:msl_msgs_all")
 set(fuzz_targets)
-if(TARGET msl_recorder_core)
-  list(APPEND fuzz_targets "mcap_reader\;msl_recorder_core")
-endif()
-if(TARGET msl_params)
-  list(APPEND fuzz_targets "params\;msl_params")
-endif()
-if(TARGET msl_launch_core)
-  list(APPEND fuzz_targets "deployment\;msl_launch_core")
-endif()
+foreach(entry ${fuzz_candidates})
+  string(REPLACE ":" ";" libs ${entry})
+  list(POP_FRONT libs name)
+  set(have TRUE)
+  foreach(lib ${libs})
+    if(NOT TARGET ${lib})
+      set(have FALSE)
+    endif()
+  endforeach()
+  if(have)
+    list(APPEND fuzz_targets "${entry}")
+  endif()
+endforeach()
 set(all_fuzzers)
 foreach(entry ${fuzz_targets})
-  list(GET entry 0 name)
-  list(GET entry 1 lib)
+  string(REPLACE ":" ";" libs ${entry})
+  list(POP_FRONT libs name)
   if(MSL_FUZZ)
     add_executable(fuzz_${name} fuzz_${name}.cpp)
-    target_link_libraries(fuzz_${name} PRIVATE ${lib})
+    target_link_libraries(fuzz_${name} PRIVATE ${libs})
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name} ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
     add_test(NAME fuzz.${name}
@@ -31,7 +46,7 @@ foreach(entry ${fuzz_targets})
     list(APPEND all_fuzzers fuzz_${name})
   else()
     add_executable(replay_${name} fuzz_${name}.cpp replay_main.cpp)
-    target_link_libraries(replay_${name} PRIVATE ${lib})
+    target_link_libraries(replay_${name} PRIVATE ${libs})
     set(inputs ${fuzz_here}/corpus/${name})
     if(EXISTS ${fuzz_here}/regressions/${name})
       list(APPEND inputs ${fuzz_here}/regressions/${name})
