@@ -13,8 +13,7 @@ export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/lsan.supp:print_supp
 # where the synthetic camera keeps 30 fps. Both always run; the exit code is non-zero if either failed.
 rc=0
 ctest --test-dir "$dir" --output-on-failure -j"$(nproc)" -LE realtime "$@" || rc=1
-# known_flaky: integration.security_sim (issue 14), run by hand with `ctest --test-dir build/release -R security_sim`.
-ctest --test-dir "$release" --output-on-failure -L realtime -LE known_flaky "$@" || rc=1
+ctest --test-dir "$release" --output-on-failure -L realtime "$@" || rc=1
 # Each fuzz target for FUZZ_SECONDS (the build's cache, 20 s) from its seed corpus; a crash fails the run.
 ctest --test-dir "$fuzz" --output-on-failure -L fuzz "$@" || rc=1
 exit $rc

@@ -4,7 +4,7 @@ target_include_directories(msl_params PUBLIC include)
 target_link_libraries(msl_params PUBLIC yaml-cpp)
 
 # The DDS runtime every node links: participant, QoS, typed endpoints, parameters, signals, diagnostics.
-add_library(msl_runtime STATIC src/node.cpp src/topics.cpp src/signals.cpp src/log.cpp src/ros_time.cpp)
+add_library(msl_runtime STATIC src/node.cpp src/peer_watch.cpp src/topics.cpp src/signals.cpp src/log.cpp src/ros_time.cpp)
 target_include_directories(msl_runtime PUBLIC include)
 target_link_libraries(msl_runtime PUBLIC msl_params msl_security msl_common_core msl_msgs_all fastrtps Threads::Threads)
 

@@ -1,19 +1,25 @@
 #include "msl/common/node.hpp"
 
 #include <diagnostic_msgs/msg/DiagnosticArrayPubSubTypes.h>
-#include <rmw_dds_common/msg/ParticipantEntitiesInfoPubSubTypes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <rmw_dds_common/msg/ParticipantEntitiesInfoPubSubTypes.h>
 #include <unistd.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
 #include <stdexcept>
 
+#include "msl/common/peer_watch.hpp"
 #include "msl/common/ros_time.hpp"
 
 namespace msl::runtime {
@@ -130,6 +136,11 @@ void declare_node_options(params::ParameterSet& params, NodeOptions* o) {
       .range(0.05, 60.0);
   params.declare("node.enclave", &o->enclave,
                  "DDS Security enclave in ROS_SECURITY_KEYSTORE (empty: /<namespace>/<node name>)");
+  params
+      .declare("node.handshake_timeout_s", &o->handshake_timeout_s,
+               "DDS Security: a peer neither authenticated nor refused this long after its discovery (a lost "
+               "handshake) makes the node re-create its participant; 0 = never [s]")
+      .range(0.0, 3600.0);
 }
 
 std::optional<int> load_parameters(int argc, char** argv, params::ParameterSet& params, NodeOptions* options,
@@ -191,30 +202,27 @@ std::uint64_t Diagnostics::counter(const std::string& key) const {
   return it == counters_.end() ? 0 : it->second;
 }
 
+// The participant's listener: only the peer watch (readers are served through the WaitSet).
+struct Node::ParticipantListener : dds::DomainParticipantListener {
+  void on_participant_discovery(dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    watch.on_discovery(info);
+  }
+#if HAVE_SECURITY
+  void onParticipantAuthentication(dds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    watch.on_authentication(info);
+  }
+#endif
+  runtime::PeerWatch watch;
+};
+
 Node::Node(NodeOptions options)
-    : options_(std::move(options)), log_(qualified_name(options_.ns, options_.name)) {
+    : options_(std::move(options)),
+      log_(qualified_name(options_.ns, options_.name)),
+      peers_(std::make_unique<ParticipantListener>()) {
   if (!options_.resolved_security) resolve_security(&options_);
-  auto* factory = dds::DomainParticipantFactory::get_instance();
-  participant_ = factory->create_participant(
-      options_.domain_id, participant_qos(options_, qualified_name(options_.ns, options_.name)));
-  if (!participant_) {
-    const auto& sec = options_.resolved_security;
-    throw std::runtime_error(
-        "cannot create a DDS participant on domain " + std::to_string(options_.domain_id) +
-        (sec && sec->files ? " with DDS Security (enclave " + sec->files->dir + ")" : ""));
-  }
-  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-  if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create DDS publisher/subscriber");
-  {
-    // rmw's graph topic: raw DDS name, reliable, transient local, keep last 1 (late joiners get the latest).
-    auto* topic = find_or_create_topic("ros_discovery_info",
-                                       std::make_unique<ReceivedType<rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType>>());
-    dds::DataWriterQos q = publisher_->get_default_datawriter_qos();
-    apply(Qos{Reliability::kReliable, Durability::kTransientLocal, 1}, q);
-    graph_writer_ = publisher_->create_datawriter(topic, q);
-    if (!graph_writer_) throw std::runtime_error("cannot create the ros_discovery_info writer");
-  }
+  create_participant();
   waitset_.attach_condition(wake_);
 
   diagnostics_writer_ = std::make_unique<DiagnosticsWriter>();
@@ -227,16 +235,85 @@ Node::Node(NodeOptions options)
 }
 
 Node::~Node() {
-  // Entities go before the participant; readers are detached from the WaitSet first.
-  for (auto& s : subscriptions_) {
-    waitset_.detach_condition(s->reader->get_statuscondition());
-    subscriber_->delete_datareader(s->reader);
-  }
-  subscriptions_.clear();
   waitset_.detach_condition(wake_);
   diagnostics_writer_.reset();
+  delete_participant();
+}
+
+void Node::create_participant() {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  // No status in the mask: readers are served through the WaitSet, never through this listener.
+  participant_ = factory->create_participant(
+      options_.domain_id, participant_qos(options_, qualified_name(options_.ns, options_.name)), peers_.get(),
+      dds::StatusMask::none());
+  if (!participant_) {
+    const auto& sec = options_.resolved_security;
+    throw std::runtime_error(
+        "cannot create a DDS participant on domain " + std::to_string(options_.domain_id) +
+        (sec && sec->files ? " with DDS Security (enclave " + sec->files->dir + ")" : ""));
+  }
+  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create DDS publisher/subscriber");
+  // rmw's graph topic: raw DDS name, reliable, transient local, keep last 1 (late joiners get the latest).
+  auto* topic = find_or_create_topic(
+      "ros_discovery_info",
+      std::make_unique<ReceivedType<rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType>>());
+  dds::DataWriterQos q = publisher_->get_default_datawriter_qos();
+  apply(Qos{Reliability::kReliable, Durability::kTransientLocal, 1}, q);
+  graph_writer_ = publisher_->create_datawriter(topic, q);
+  if (!graph_writer_) throw std::runtime_error("cannot create the ros_discovery_info writer");
+}
+
+void Node::delete_participant() {
+  // Entities go before the participant; readers are detached from the WaitSet first.
+  for (auto& s : subscriptions_) {
+    if (!s->reader) continue;
+    waitset_.detach_condition(s->reader->get_statuscondition());
+    subscriber_->delete_datareader(s->reader);
+    s->reader = nullptr;
+  }
+  for (auto& w : writers_) *w.slot = nullptr;
+  graph_writer_ = nullptr;
+  reader_guids_.clear();
+  writer_guids_.clear();
   participant_->delete_contained_entities();
   dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  participant_ = nullptr;
+}
+
+void Node::recover_stuck_handshake() {
+  constexpr int kMaxRecreations = runtime::PeerWatch::kMaxRecreations;
+  const auto now = std::chrono::steady_clock::now();
+  if (now < next_handshake_check_) return;
+  next_handshake_check_ = now + std::chrono::seconds(1);
+  const auto& sec = options_.resolved_security;
+  if (!sec || !sec->files || options_.handshake_timeout_s <= 0 || recreations_ >= kMaxRecreations) return;
+  const auto peer = peers_->watch.stuck(now, options_.handshake_timeout_s);
+  if (!peer) return;
+  ++recreations_;
+  std::ostringstream message;
+  message << "participant " << *peer << " discovered " << options_.handshake_timeout_s
+          << " s ago is neither authenticated nor refused (a lost DDS Security handshake): re-creating this "
+             "node's participant ("
+          << recreations_ << " of at most " << kMaxRecreations << ")";
+  log_.warn(message.str());
+  diagnostics_.increment("dds_participant_recreations");
+  recreate_participant();
+}
+
+void Node::recreate_participant() {
+  delete_participant();
+  peers_->watch.clear();
+  create_participant();
+  for (auto& w : writers_) *w.slot = create_writer(w);
+  for (auto& s : subscriptions_) {
+    s->reader = create_reader(*s);
+    auto& condition = s->reader->get_statuscondition();
+    condition.set_enabled_statuses(dds::StatusMask::data_available());
+    waitset_.attach_condition(condition);
+  }
+  publish_graph();
 }
 
 TimeNs Node::to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
@@ -266,27 +343,32 @@ dds::Topic* Node::find_or_create_topic(const std::string& name, std::unique_ptr<
   return topic;
 }
 
-dds::DataWriter* Node::make_writer(const std::string& ros_name, const Qos& qos,
-                                   std::unique_ptr<dds::TopicDataType> type) {
-  auto* topic = find_or_create_topic(topic_name(ros_name), std::move(type));
+std::shared_ptr<dds::DataWriter*> Node::make_writer(const std::string& ros_name, const Qos& qos,
+                                                    TypeFactory type) {
+  WriterSpec spec{ros_name, qos, std::move(type), std::make_shared<dds::DataWriter*>(nullptr)};
+  *spec.slot = create_writer(spec);
+  writers_.push_back(spec);
+  publish_graph();
+  return spec.slot;
+}
+
+dds::DataWriter* Node::create_writer(const WriterSpec& spec) {
+  auto* topic = find_or_create_topic(topic_name(spec.ros_name), spec.type());
   dds::DataWriterQos wqos = publisher_->get_default_datawriter_qos();
-  apply(qos, wqos);
+  apply(spec.qos, wqos);
   auto* writer = publisher_->create_datawriter(topic, wqos);
   if (!writer) throw std::runtime_error("cannot create a DDS writer on " + topic->get_name());
   writer_guids_.push_back(writer->guid());
-  publish_graph();
   return writer;
 }
 
-dds::DataReader* Node::make_reader(const std::string& ros_name, const Qos& qos,
-                                   std::unique_ptr<dds::TopicDataType> type) {
-  auto* topic = find_or_create_topic(topic_name(ros_name), std::move(type));
+dds::DataReader* Node::create_reader(const Subscription& sub) {
+  auto* topic = find_or_create_topic(topic_name(sub.ros_name), sub.type());
   dds::DataReaderQos rqos = subscriber_->get_default_datareader_qos();
-  apply(qos, rqos);
+  apply(sub.qos, rqos);
   auto* reader = subscriber_->create_datareader(topic, rqos);
   if (!reader) throw std::runtime_error("cannot create a DDS reader on " + topic->get_name());
   reader_guids_.push_back(reader->guid());
-  publish_graph();
   return reader;
 }
 
@@ -318,6 +400,8 @@ void Node::publish_graph() {
 }
 
 void Node::add_subscription(std::unique_ptr<Subscription> sub) {
+  sub->reader = create_reader(*sub);
+  publish_graph();
   auto& condition = sub->reader->get_statuscondition();
   condition.set_enabled_statuses(dds::StatusMask::data_available());
   waitset_.attach_condition(condition);
@@ -347,6 +431,7 @@ bool Node::spin_once(std::chrono::nanoseconds timeout) {
                                                        static_cast<uint32_t>(wait.count() % 1000000000)));
   // Drain every reader, not only the triggered ones: cheap, and no sample waits for the next wake-up.
   for (auto& s : subscriptions_) s->drain();
+  recover_stuck_handshake();
   now = std::chrono::steady_clock::now();
   for (auto& t : timers_) {
     if (now >= t.next) {
@@ -368,6 +453,7 @@ void Node::spin() {
 }
 
 void Node::publish_diagnostics() {
+  peers_->watch.report(diagnostics_);
   diagnostic_msgs::msg::DiagnosticArray array;
   array.header().stamp(to_ros_time(now()));
   diagnostic_msgs::msg::DiagnosticStatus status;

@@ -120,8 +120,8 @@ int run_player(runtime::Node& node, const PlayerParams& p) {
     const Qos qos = offered_qos(meta == c.metadata.end() ? "" : meta->second, p.default_depth);
     Output out;
     out.topic = c.topic;
-    out.writer = raw.create_writer("rt" + c.topic, dds_type, qos);
     outputs[id] = out;
+    raw.create_writer("rt" + c.topic, dds_type, qos, &outputs[id].writer);
     node.log().info("playing " + c.topic + " [" + s->second.name + "]");
   }
   if (outputs.empty()) {
@@ -129,8 +129,18 @@ int run_player(runtime::Node& node, const PlayerParams& p) {
     return 1;
   }
 
+  auto next_handshake_check = std::chrono::steady_clock::now();
+  const auto check_handshakes = [&] {
+    if (std::chrono::steady_clock::now() < next_handshake_check) return;
+    next_handshake_check = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    if (auto peer = raw.recover_stuck_handshake())
+      node.log().warn("playing participant: " + *peer +
+                      " is neither authenticated nor refused (a lost DDS Security handshake): re-created it "
+                      "with its writers");
+  };
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(p.match_timeout_s);
   for (;;) {
+    check_handshakes();
     bool all = true;
     for (auto& [id, o] : outputs) {
       dds::PublicationMatchedStatus st;
@@ -164,6 +174,7 @@ int run_player(runtime::Node& node, const PlayerParams& p) {
           node.spin_once(std::min<std::chrono::nanoseconds>(due - std::chrono::steady_clock::now(),
                                                             std::chrono::milliseconds(50)));
       }
+      check_handshakes();
       sample.view = m.data;
       sample.view_size = m.size;
       if (it->second.writer->write(&sample)) {

@@ -4,6 +4,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "raw_type.hpp"
@@ -13,24 +14,66 @@ namespace msl::recorder {
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
-RawParticipant::RawParticipant(const runtime::NodeOptions& options, const std::string& name) {
+RawParticipant::RawParticipant(const runtime::NodeOptions& options, const std::string& name)
+    : options_(options), name_(name) {
+  create_participant();
+}
+
+RawParticipant::~RawParticipant() { delete_participant(); }
+
+void RawParticipant::create_participant() {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::StatusMask mask = dds::StatusMask::none();
   participant_ =
-      factory->create_participant(options.domain_id, runtime::participant_qos(options, name), this, mask);
+      factory->create_participant(options_.domain_id, runtime::participant_qos(options_, name_), this, mask);
   if (!participant_)
     throw std::runtime_error("cannot create a DDS participant on domain " +
-                             std::to_string(options.domain_id));
+                             std::to_string(options_.domain_id));
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create DDS publisher/subscriber");
 }
 
-RawParticipant::~RawParticipant() {
+void RawParticipant::delete_participant() {
+  for (auto& e : endpoints_) {
+    if (e.reader && *e.reader) (*e.reader)->set_listener(nullptr);
+  }
   participant_->set_listener(nullptr);
   participant_->delete_contained_entities();
   dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  participant_ = nullptr;
+  for (auto& e : endpoints_) {
+    if (e.reader) *e.reader = nullptr;
+    if (e.writer) *e.writer = nullptr;
+  }
 }
+
+std::optional<std::string> RawParticipant::recover_stuck_handshake() {
+  const auto& sec = options_.resolved_security;
+  if (!sec || !sec->files || options_.handshake_timeout_s <= 0 ||
+      recreations_ >= runtime::PeerWatch::kMaxRecreations)
+    return {};
+  auto peer = peers_.stuck(std::chrono::steady_clock::now(), options_.handshake_timeout_s);
+  if (!peer) return {};
+  ++recreations_;
+  delete_participant();
+  peers_.clear();
+  create_participant();
+  for (const auto& e : endpoints_) create(e);
+  return peer;
+}
+
+void RawParticipant::on_participant_discovery(dds::DomainParticipant*,
+                                              eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  peers_.on_discovery(info);
+}
+
+#if HAVE_SECURITY
+void RawParticipant::onParticipantAuthentication(
+    dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
+  peers_.on_authentication(info);
+}
+#endif
 
 void RawParticipant::on_publisher_discovery(dds::DomainParticipant*,
                                             eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
@@ -72,26 +115,42 @@ dds::Topic* RawParticipant::topic(const std::string& topic_name, const std::stri
   return t;
 }
 
-dds::DataReader* RawParticipant::create_reader(const std::string& topic_name, const std::string& type_name,
-                                               const Qos& qos, dds::DataReaderListener* listener) {
-  auto* t = topic(topic_name, type_name);
-  dds::DataReaderQos rqos = subscriber_->get_default_datareader_qos();
-  runtime::apply_qos(qos, &rqos);
-  auto* reader = subscriber_->create_datareader(t, rqos, listener, dds::StatusMask::data_available());
-  if (!reader) throw std::runtime_error("cannot create a DDS reader on " + topic_name);
-  return reader;
+void RawParticipant::create_reader(const std::string& topic_name, const std::string& type_name,
+                                   const Qos& qos, dds::DataReaderListener* listener,
+                                   dds::DataReader** slot) {
+  Endpoint e{topic_name, type_name, qos, listener, slot, nullptr};
+  create(e);
+  endpoints_.push_back(e);
 }
 
-dds::DataWriter* RawParticipant::create_writer(const std::string& topic_name, const std::string& type_name,
-                                               const Qos& qos) {
-  auto* t = topic(topic_name, type_name);
-  dds::DataWriterQos wqos = publisher_->get_default_datawriter_qos();
-  runtime::apply_qos(qos, &wqos);
-  auto* writer = publisher_->create_datawriter(t, wqos);
-  if (!writer) throw std::runtime_error("cannot create a DDS writer on " + topic_name);
-  return writer;
+void RawParticipant::create_writer(const std::string& topic_name, const std::string& type_name,
+                                   const Qos& qos, dds::DataWriter** slot) {
+  Endpoint e{topic_name, type_name, qos, nullptr, nullptr, slot};
+  create(e);
+  endpoints_.push_back(e);
 }
 
-void RawParticipant::delete_reader(dds::DataReader* reader) { subscriber_->delete_datareader(reader); }
+void RawParticipant::create(const Endpoint& e) {
+  auto* t = topic(e.topic_name, e.type_name);
+  if (e.reader) {
+    dds::DataReaderQos rqos = subscriber_->get_default_datareader_qos();
+    runtime::apply_qos(e.qos, &rqos);
+    *e.reader = subscriber_->create_datareader(t, rqos, e.listener, dds::StatusMask::data_available());
+    if (!*e.reader) throw std::runtime_error("cannot create a DDS reader on " + e.topic_name);
+  } else {
+    dds::DataWriterQos wqos = publisher_->get_default_datawriter_qos();
+    runtime::apply_qos(e.qos, &wqos);
+    *e.writer = publisher_->create_datawriter(t, wqos);
+    if (!*e.writer) throw std::runtime_error("cannot create a DDS writer on " + e.topic_name);
+  }
+}
+
+void RawParticipant::delete_reader(dds::DataReader** slot) {
+  endpoints_.erase(std::remove_if(endpoints_.begin(), endpoints_.end(),
+                                  [slot](const Endpoint& e) { return e.reader == slot; }),
+                   endpoints_.end());
+  if (*slot) subscriber_->delete_datareader(*slot);
+  *slot = nullptr;
+}
 
 }  // namespace msl::recorder

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "msl/common/node.hpp"
+#include "msl/common/peer_watch.hpp"
 #include "msl/recorder/qos_profile.hpp"
 
 namespace msl::recorder {
@@ -39,19 +40,48 @@ class RawParticipant : public eprosima::fastdds::dds::DomainParticipantListener 
   /// Writers discovered since the last call (thread-safe).
   std::vector<DiscoveredWriter> take_discoveries();
 
-  eprosima::fastdds::dds::DataReader* create_reader(const std::string& topic_name,
-                                                    const std::string& type_name, const Qos& qos,
-                                                    eprosima::fastdds::dds::DataReaderListener* listener);
-  eprosima::fastdds::dds::DataWriter* create_writer(const std::string& topic_name,
-                                                    const std::string& type_name, const Qos& qos);
-  void delete_reader(eprosima::fastdds::dds::DataReader* reader);
+  /// Creates a reader (writer) into *slot, and again into *slot whenever the participant is re-created: the
+  /// slot must stay where it is until delete_reader(slot) or the end of this object.
+  void create_reader(const std::string& topic_name, const std::string& type_name, const Qos& qos,
+                     eprosima::fastdds::dds::DataReaderListener* listener,
+                     eprosima::fastdds::dds::DataReader** slot);
+  void create_writer(const std::string& topic_name, const std::string& type_name, const Qos& qos,
+                     eprosima::fastdds::dds::DataWriter** slot);
+  void delete_reader(eprosima::fastdds::dds::DataReader** slot);
   eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
+  /// With DDS Security: when a peer is neither authenticated nor refused options.handshake_timeout_s after
+  /// its discovery (see PeerWatch), a new participant with every reader and writer; returns the peer then.
+  /// Call from the thread that uses the slots, about once a second.
+  std::optional<std::string> recover_stuck_handshake();
+  const runtime::PeerWatch& peers() const { return peers_; }
 
   void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+#if HAVE_SECURITY
+  void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant* participant,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
+#endif
 
  private:
+  struct Endpoint {
+    std::string topic_name, type_name;
+    Qos qos;
+    eprosima::fastdds::dds::DataReaderListener* listener = nullptr;
+    eprosima::fastdds::dds::DataReader** reader = nullptr;  // one of reader / writer
+    eprosima::fastdds::dds::DataWriter** writer = nullptr;
+  };
   eprosima::fastdds::dds::Topic* topic(const std::string& topic_name, const std::string& type_name);
+  void create_participant();
+  void delete_participant();
+  void create(const Endpoint& e);
+
+  runtime::NodeOptions options_;
+  std::string name_;
+  runtime::PeerWatch peers_;
+  std::vector<Endpoint> endpoints_;
+  int recreations_ = 0;
 
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;

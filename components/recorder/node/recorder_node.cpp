@@ -83,7 +83,7 @@ RecorderNode::~RecorderNode() {
   for (auto& [name, s] : subs_) {
     if (s->reader) {
       s->reader->set_listener(nullptr);
-      raw_.delete_reader(s->reader);
+      raw_.delete_reader(&s->reader);
     }
   }
 }
@@ -139,7 +139,7 @@ void RecorderNode::handle_discoveries() {
     by_index_[static_cast<std::size_t>(sub->index)] = sub.get();
     Subscription* raw_sub = sub.get();
     subs_[w.topic_name] = std::move(sub);
-    raw_sub->reader = raw_.create_reader(w.topic_name, w.type_name, qos, raw_sub->listener.get());
+    raw_.create_reader(w.topic_name, w.type_name, qos, raw_sub->listener.get(), &raw_sub->reader);
     node_.log().info("recording " + ros_name + " [" + ros_type + "] " +
                      (qos.reliability == Reliability::kReliable ? "reliable" : "best effort") +
                      (qos.durability == Durability::kTransientLocal ? " transient local" : ""));
@@ -216,7 +216,13 @@ int RecorderNode::run() {
   }
   node_.log().info("recording to " + recording_.files().front() +
                    (params_.topics.empty() ? " (every discovered topic)" : ""));
-  node_.create_timer(1.0, [this] { update_diagnostics(); });
+  node_.create_timer(1.0, [this] {
+    update_diagnostics();
+    if (auto peer = raw_.recover_stuck_handshake())
+      node_.log().warn("recording participant: " + *peer +
+                       " is neither authenticated nor refused (a lost DDS Security handshake): re-created it "
+                       "with its readers");
+  });
   update_diagnostics();
   node_.publish_diagnostics();
   const auto flush_period = std::chrono::duration<double>(params_.flush_period_s);

@@ -8,7 +8,5 @@ if(TARGET msl-launch AND TARGET msl-keystore)
 endif()
 if(TARGET msl-launch AND TARGET msl-keystore AND TARGET msl_cyclone_peer)
   add_test(NAME integration.security_sim COMMAND ${sec_here}/secured_sim.sh ${sec_bin} ${CMAKE_SOURCE_DIR} 113)
-  # known_flaky: with unauthenticated outsiders on the domain the secured run tracks nothing in about 1 of 4
-  # runs (discovery between some secured nodes does not complete); scripts/test.sh leaves it out until fixed.
-  set_tests_properties(integration.security_sim PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE LABELS "realtime;known_flaky")
+  set_tests_properties(integration.security_sim PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE LABELS realtime)
 endif()

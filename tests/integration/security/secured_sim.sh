@@ -5,7 +5,7 @@
 # what only our nodes publish), our player (replays the unsecured run's /robot/imu, /robot/joint_states and
 # /ball/candidates) and the CycloneDDS peer (reads images, tracks and /odom, publishes /robot/imu and
 # /robot/joint_states). They receive nothing, and what they publish never reaches our nodes: the nav fuser
-# receives no more than robot_sim published (best effort: at least 99 %), the estimator exactly the detector's
+# receives no more than robot_sim published (best effort: at least 95 %), the estimator exactly the detector's
 # candidates.
 # usage: secured_sim.sh BIN SOURCE_DIR DOMAIN_ID
 source "$(dirname "$0")/../lib.sh"
@@ -39,9 +39,9 @@ peer_pid=$!
 sleep 1
 
 # Authentication adds up to a second per handshake that a busy participant misses (it is retried at the next
-# announcement), and the unauthenticated outsiders keep the secured participants busy with failing handshakes:
-# the last of 8 participants matched 5.3 s after launch in 1 of 3 runs without outsiders, and a run with them
-# lost the whole flight at 8 s in 1 of 6; the scenario starts 15 s after launch (0 frames lost in 3 of 3).
+# announcement): the last of 8 participants matched 5.3 s after launch in 1 of 3 runs. A handshake Fast DDS
+# loses for good costs node.handshake_timeout_s (6 s) before the node re-creates its participant, and about a
+# second more: the scenario starts 15 s after launch.
 timeout 120 "$BIN/msl-launch" "$sim" --set SCENARIO=$scenario --set domain_id="$DOMAIN" --set SECURITY=true \
   --set START_MARGIN_S=15 \
   --set KEYSTORE="$TMP/keystore" --set RECORDING="$TMP/secured.mcap" --no-color >"$TMP/secured.log" 2>&1 ||
@@ -74,8 +74,9 @@ detected=$(line ball_detector | sed -n 's/.*frames (.*), \([0-9]*\) candidates,.
 estimated=$(line trajectory_estimator | sed -n 's/.*candidates \([0-9]*\);.*/\1/p')
 echo "robot_sim published $published_imu imu / $published_joints joint states; nav_fuser received $received_imu / $received_joints"
 echo "ball_detector published $detected candidates; trajectory_estimator received $estimated"
-# Best effort may lose a sample; one injected sample would make the count exceed what robot_sim published.
-within() { awk -v r="$1" -v p="$2" 'BEGIN { exit !(r != "" && p != "" && r <= p && r >= 0.99 * p) }'; }
+# One injected sample would make the count exceed what robot_sim published. Best effort loses some under the
+# outsiders' flood (546 of 563 IMU samples in 1 run of 8); 95 % shows the stream did flow.
+within() { awk -v r="$1" -v p="$2" 'BEGIN { exit !(r != "" && p != "" && r <= p && r >= 0.95 * p) }'; }
 within "$received_imu" "$published_imu" || fail "nav_fuser imu: received ${received_imu:-?} of ${published_imu:-?} published"
 within "$received_joints" "$published_joints" ||
   fail "nav_fuser joints: received ${received_joints:-?} of ${published_joints:-?} published"

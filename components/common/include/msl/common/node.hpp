@@ -45,6 +45,9 @@ struct NodeOptions {
   std::uint32_t udp_buffer_bytes = 4u << 20;  ///< UDP socket buffers; 4 MiB keeps 640x480 frames at 30 fps
   double diagnostics_period_s = 1.0;          ///< /diagnostics heartbeat period
   std::string enclave;  ///< DDS Security enclave ("" = "/<namespace>/<node name>"), announced in USER_DATA
+  /// With DDS Security: a participant discovered this long ago that is neither authenticated nor refused
+  /// makes the node re-create its participant (Fast DDS 2.9 can lose a handshake for good); 0 = never.
+  double handshake_timeout_s = 6.0;
   std::optional<security::Settings>
       security;  ///< DDS Security; unset: the ROS_SECURITY_* environment (SROS2)
   /// The enclave's files checked and chosen (load_parameters does it, so a bad keystore is a configuration
@@ -129,24 +132,26 @@ template <class PubSubType>
 class Publisher {
  public:
   using Message = typename PubSubType::type;
-  explicit Publisher(eprosima::fastdds::dds::DataWriter* writer) : writer_(writer) {}
+  /// `writer` is the node's slot for the writer (the node replaces it when it re-creates its participant).
+  explicit Publisher(std::shared_ptr<eprosima::fastdds::dds::DataWriter*> writer)
+      : writer_(std::move(writer)) {}
   /// Writes one sample; false (and counted) when DDS refuses it.
   bool publish(const Message& message) {
-    const bool ok = writer_->write(const_cast<Message*>(&message));
+    const bool ok = (*writer_)->write(const_cast<Message*>(&message));
     ok ? ++published_ : ++failed_;
     return ok;
   }
   /// Number of matched subscriptions right now.
   int matched() const {
     eprosima::fastdds::dds::PublicationMatchedStatus status;
-    writer_->get_publication_matched_status(status);
+    (*writer_)->get_publication_matched_status(status);
     return status.current_count;
   }
   std::uint64_t published() const { return published_; }
   std::uint64_t failed() const { return failed_; }
 
  private:
-  eprosima::fastdds::dds::DataWriter* writer_;
+  std::shared_ptr<eprosima::fastdds::dds::DataWriter*> writer_;
   std::uint64_t published_ = 0;
   std::uint64_t failed_ = 0;
 };
@@ -161,8 +166,8 @@ class Node {
   /// A publisher on ROS topic `name` (under the node namespace) with the topic's QoS.
   template <class PubSubType>
   std::shared_ptr<Publisher<PubSubType>> create_publisher(const std::string& name, const Qos& qos) {
-    auto* writer = make_writer(name, qos, std::make_unique<ReceivedType<PubSubType>>());
-    return std::make_shared<Publisher<PubSubType>>(writer);
+    auto writer = make_writer(name, qos, [] { return std::make_unique<ReceivedType<PubSubType>>(); });
+    return std::make_shared<Publisher<PubSubType>>(std::move(writer));
   }
   template <class PubSubType>
   std::shared_ptr<Publisher<PubSubType>> create_publisher(const TopicSpec& topic) {
@@ -175,7 +180,9 @@ class Node {
       const std::string& name, const Qos& qos,
       std::function<void(const typename PubSubType::type&, const SampleMeta&)> callback) {
     auto sub = std::make_unique<TypedSubscription<PubSubType>>(std::move(callback));
-    sub->reader = make_reader(name, qos, std::make_unique<ReceivedType<PubSubType>>());
+    sub->ros_name = name;
+    sub->qos = qos;
+    sub->type = [] { return std::make_unique<ReceivedType<PubSubType>>(); };
     add_subscription(std::move(sub));
   }
   template <class PubSubType>
@@ -207,12 +214,26 @@ class Node {
   std::string topic_name(const std::string& ros_name) const { return dds_topic_name(options_.ns, ros_name); }
   /// Publishes the diagnostics now (the heartbeat does it every period).
   void publish_diagnostics();
+  /// A new participant (a new GUID, so new discovery and handshakes) with every writer and reader of the
+  /// node; publishers and subscriptions stay valid. Samples in flight are lost.
+  void recreate_participant();
 
  private:
+  using TypeFactory = std::function<std::unique_ptr<eprosima::fastdds::dds::TopicDataType>()>;
   struct Subscription {
     virtual ~Subscription() = default;
     virtual std::size_t drain() = 0;
+    std::string ros_name;
+    Qos qos;
+    TypeFactory type;
     eprosima::fastdds::dds::DataReader* reader = nullptr;
+  };
+  /// What re-creates a writer with the participant.
+  struct WriterSpec {
+    std::string ros_name;
+    Qos qos;
+    TypeFactory type;
+    std::shared_ptr<eprosima::fastdds::dds::DataWriter*> slot;
   };
   template <class PubSubType>
   struct TypedSubscription : Subscription {
@@ -245,18 +266,25 @@ class Node {
   /// ros_discovery_info (rmw_dds_common): this participant's GID and the node with its endpoints' GIDs, so
   /// `ros2 node list/info` and `ros2 topic info -v` see the node. Republished at every new endpoint.
   void publish_graph();
-  eprosima::fastdds::dds::DataWriter* make_writer(
-      const std::string& ros_name, const Qos& qos,
-      std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type);
-  eprosima::fastdds::dds::DataReader* make_reader(
-      const std::string& ros_name, const Qos& qos,
-      std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type);
+  std::shared_ptr<eprosima::fastdds::dds::DataWriter*> make_writer(const std::string& ros_name,
+                                                                   const Qos& qos, TypeFactory type);
+  eprosima::fastdds::dds::DataWriter* create_writer(const WriterSpec& spec);
+  eprosima::fastdds::dds::DataReader* create_reader(const Subscription& sub);
   void add_subscription(std::unique_ptr<Subscription> sub);
+  /// Participant, publisher, subscriber and the graph writer (the constructor, and a re-creation).
+  void create_participant();
+  /// Deletes every DDS entity and the participant (the destructor, and a re-creation).
+  void delete_participant();
+  /// recreate_participant() when a peer's DDS Security handshake is stuck (checked once a second from
+  /// spin_once; at most kMaxRecreations times).
+  void recover_stuck_handshake();
 
   NodeOptions options_;
   Logger log_;
   Diagnostics diagnostics_;
   std::atomic<bool> shutdown_{false};
+  struct ParticipantListener;  // participant discovery and authentication (a PeerWatch), on DDS threads
+  std::unique_ptr<ParticipantListener> peers_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
@@ -267,6 +295,9 @@ class Node {
   struct DiagnosticsWriter;
   std::unique_ptr<DiagnosticsWriter> diagnostics_writer_;
   eprosima::fastdds::dds::DataWriter* graph_writer_ = nullptr;
+  std::vector<WriterSpec> writers_;
+  int recreations_ = 0;
+  std::chrono::steady_clock::time_point next_handshake_check_{};
   std::vector<eprosima::fastrtps::rtps::GUID_t> reader_guids_, writer_guids_;
 };
 

@@ -1,0 +1,63 @@
+// Real DDS in one process (domain 119): a node that re-creates its participant (what it does when a peer's
+// DDS Security handshake is stuck) keeps its publishers and subscriptions working on the new participant.
+#include <gtest/gtest.h>
+#include <msl_msgs/msg/BallStatePubSubTypes.h>
+
+#include <chrono>
+#include <functional>
+#include <vector>
+
+#include "msl/common/node.hpp"
+
+namespace {
+
+using msl::runtime::Node;
+using msl::runtime::NodeOptions;
+
+NodeOptions options_for(const std::string& name) {
+  NodeOptions o;
+  o.name = name;
+  o.domain_id = 119;
+  return o;
+}
+
+// Spins both nodes until `done` or 10 s; true when done.
+bool spin_until(Node& a, Node& b, const std::function<bool()>& done) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!done() && std::chrono::steady_clock::now() < deadline) {
+    a.spin_once(std::chrono::milliseconds(5));
+    b.spin_once(std::chrono::milliseconds(5));
+  }
+  return done();
+}
+
+TEST(NodeRecreate, PublishersAndSubscriptionsSurviveANewParticipant) {
+  Node sender(options_for("recreate_sender"));
+  Node receiver(options_for("recreate_receiver"));
+  const msl::Qos reliable{msl::Reliability::kReliable, msl::Durability::kVolatile, 10};
+  auto pub = sender.create_publisher<msl_msgs::msg::BallStatePubSubType>("/test/recreate", reliable);
+  std::vector<int> received;
+  receiver.create_subscription<msl_msgs::msg::BallStatePubSubType>(
+      "/test/recreate", reliable, [&](const msl_msgs::msg::BallState& m, const msl::runtime::SampleMeta&) {
+        received.push_back(m.ball_id());
+      });
+  const auto send_until_received = [&](int id) {
+    msl_msgs::msg::BallState m;
+    m.ball_id(static_cast<std::uint8_t>(id));
+    return spin_until(sender, receiver, [&] {
+      if (pub->matched() > 0 && (received.empty() || received.back() != id)) pub->publish(m);
+      return !received.empty() && received.back() == id;
+    });
+  };
+  ASSERT_TRUE(send_until_received(1));
+  const auto guid_before = sender.participant()->guid();
+  receiver.recreate_participant();
+  ASSERT_TRUE(send_until_received(2)) << "after the receiver re-created its participant";
+  sender.recreate_participant();
+  EXPECT_NE(sender.participant()->guid(), guid_before);
+  ASSERT_TRUE(send_until_received(3)) << "after the sender re-created its participant";
+  EXPECT_GE(pub->published(), 3u);
+  EXPECT_EQ(pub->failed(), 0u);
+}
+
+}  // namespace
