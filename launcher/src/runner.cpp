@@ -19,6 +19,7 @@
 
 #include "msl/launcher/command.hpp"
 #include "msl/launcher/param_check.hpp"
+#include "msl/launcher/shm_cleanup.hpp"
 #include "msl/launcher/spawn.hpp"
 #include "msl/launcher/status_table.hpp"
 
@@ -231,6 +232,15 @@ void Runner::reap(TimePoint now) {
     const std::size_t process = it->second;
     pid_to_process_.erase(it);
     supervisor_.on_exit(process, exit, now);
+    if (exit.signaled) {
+      // A node killed by a signal cannot remove its shared-memory segments; nobody else would.
+      const ShmCleanup c = clean_zombie_shm();
+      if (c.segments_removed > 0)
+        launcher_message(supervisor_.deployment().processes[process].name + ": removed " +
+                             std::to_string(c.segments_removed) + " shared-memory segment" +
+                             (c.segments_removed == 1 ? "" : "s") + " it left in /dev/shm",
+                         false);
+    }
   }
 }
 
