@@ -53,6 +53,8 @@ processes:
       time_zero_delay_s: ${START_MARGIN_S}
       exit_at_end: true
     required: true
+    # A respawned camera joins the scenario where it is (it skips the frames it missed).
+    respawn: {policy: on-failure, max_retries: 3}
 
   - name: nav_fuser
     executable: msl_nav_fuser
@@ -81,6 +83,7 @@ processes:
       output: "${RECORDING}"
       exclude: ["${RECORD_EXCLUDE}"]
     stop_timeout_s: 10          # closing the file writes its index and summary
+    respawn: {policy: on-failure, max_retries: 3}   # a respawned recorder writes the next file (<name>_1.mcap)
 
   # Judges /ball/tracks against /sim/ball_truth and prints the table when the run stops.
   - name: sim_report

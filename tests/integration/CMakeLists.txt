@@ -63,3 +63,6 @@ endif()
 
 # DDS Security: a secured sim deployment against outsiders, bad keystores at start-up.
 add_subdirectory(security)
+
+# Faults of real processes: kill -9 of each component mid-flight (domain 107, real time: optimised build).
+add_subdirectory(faults)

@@ -178,9 +178,9 @@ int main(int argc, char** argv) {
     if (p.source == "dataset") source = cd::make_dataset_source(p.dataset_path);
     if (p.source == "synthetic") {
       cv::setNumThreads(p.synthetic_render_threads);
-      source = cd::make_synthetic_source(p.scenario, time_zero,
-                                         static_cast<std::size_t>(p.synthetic_prerender_max_mb * 1048576.0),
-                                         [&signals] { return signals.received() != 0; });
+      source = cd::make_synthetic_source(
+          p.scenario, time_zero, static_cast<std::size_t>(p.synthetic_prerender_max_mb * 1048576.0),
+          [&signals] { return signals.received() != 0; }, msl::runtime::Node::now());
     }
     calibration =
         p.calibration_file.empty() ? source->calibration() : cd::load_opencv_calibration(p.calibration_file);

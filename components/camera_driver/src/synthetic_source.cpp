@@ -9,8 +9,12 @@ namespace {
 class SyntheticSource : public FrameSource {
  public:
   SyntheticSource(const std::string& path, TimeNs t0, std::size_t prerender_max_bytes,
-                  const std::function<bool()>& cancelled)
+                  const std::function<bool()>& cancelled, std::optional<TimeNs> start)
       : sim_(std::make_unique<scene::SceneSimulator>(load(path))), renderer_(*sim_), t0_(t0), path_(path) {
+    if (start && *start > t0_) {
+      while (k_ < sim_->frame_count() && t0_ + sim_->recorded_stamp(k_) <= *start) ++k_;
+      return;
+    }
     const auto& c = sim_->scenario().camera.intrinsics;
     const std::size_t bytes = static_cast<std::size_t>(sim_->frame_count()) * 3u *
                               static_cast<std::size_t>(c.width_px) * static_cast<std::size_t>(c.height_px);
@@ -25,7 +29,7 @@ class SyntheticSource : public FrameSource {
   ReadResult read(TimeNs, Frame* out) override {
     while (k_ < sim_->frame_count() && sim_->frame_dropped(k_)) ++k_;  // the camera never delivers these
     if (k_ >= sim_->frame_count()) return {ReadStatus::kEnd, "scenario finished"};
-    if (!frames_.empty()) {
+    if (static_cast<std::size_t>(k_) < frames_.size()) {
       out->bgr = std::move(frames_[static_cast<std::size_t>(k_)]);
     } else {
       out->bgr = renderer_.render_frame(k_).bgr;
@@ -79,8 +83,10 @@ class SyntheticSource : public FrameSource {
 
 std::unique_ptr<FrameSource> make_synthetic_source(const std::string& scenario_path, TimeNs time_zero_ns,
                                                    std::size_t prerender_max_bytes,
-                                                   const std::function<bool()>& cancelled) {
-  return std::make_unique<SyntheticSource>(scenario_path, time_zero_ns, prerender_max_bytes, cancelled);
+                                                   const std::function<bool()>& cancelled,
+                                                   std::optional<TimeNs> start_ns) {
+  return std::make_unique<SyntheticSource>(scenario_path, time_zero_ns, prerender_max_bytes, cancelled,
+                                           start_ns);
 }
 
 }  // namespace msl::camera_driver

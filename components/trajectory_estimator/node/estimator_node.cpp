@@ -97,7 +97,9 @@ EstimatorNode::EstimatorNode(runtime::Node& node, const EstimatorParams& core,
     : node_(node),
       core_params_(core),
       settings_(settings),
-      manager_(core),
+      // Ids from the start time (ms, mod 2^32): a respawned estimator starts past every id its previous
+      // process gave out (it made far fewer than 1000 tracks a second), so consumers never see an id twice.
+      manager_(core, static_cast<std::uint32_t>(runtime::Node::now() / 1'000'000)),
       marker_model_(core.motion_model, core.physics),
       poses_(geometry::PoseHistoryParams{512, settings.pose_max_gap_s, settings.pose_max_extrapolation_s}),
       camera_in_kicker_(settings.T_kicker_camera ? geometry::pose_from_row_major(*settings.T_kicker_camera)

@@ -94,7 +94,7 @@ ManagerCounters& ManagerCounters::operator+=(const ManagerCounters& o) {
   return *this;
 }
 
-TrackManager::TrackManager(const EstimatorParams& params)
+TrackManager::TrackManager(const EstimatorParams& params, std::uint32_t first_id)
     : params_(params),
       ml_flight_(params.ml,
                  MotionModel(params.motion_model == MotionModelType::kRolling ? MotionModelType::kDrag
@@ -105,7 +105,9 @@ TrackManager::TrackManager(const EstimatorParams& params)
       rolling_model_(ml_rolling_.model()),
       association_gate_(chi_square_quantile(params.tracker.association_gate_probability, 3.0)),
       segment_nis_threshold_(chi_square_quantile(params.tracker.segment_nis_probability, 3.0)),
-      nis_95_(chi_square_quantile(0.95, 3.0)) {}
+      nis_95_(chi_square_quantile(0.95, 3.0)),
+      first_id_(first_id == 0 ? 1 : first_id),
+      next_id_(first_id_) {}
 
 std::size_t TrackManager::live_track_count() const {
   return static_cast<std::size_t>(std::count_if(
@@ -114,7 +116,7 @@ std::size_t TrackManager::live_track_count() const {
 
 void TrackManager::reset() {
   tracks_.clear();
-  next_id_ = 1;
+  next_id_ = first_id_;
   last_stamp_.reset();
   counters_ = ManagerCounters{};
 }

@@ -63,6 +63,21 @@ TEST(SyntheticSource, StampsFollowTimeZero) {
   EXPECT_EQ(f.bgr.cols, 640);
 }
 
+// A camera respawned after time zero starts where the scenario is, at once (no prerender of the rest).
+TEST(SyntheticSource, ALateStartBeginsAfterItsStartTime) {
+  const msl::TimeNs t0 = 1'000'000'000'000;
+  int polls = 0;
+  auto src = cd::make_synthetic_source(
+      std::string(MSL_SCENARIO_DIR) + "/moving_lob.yaml", t0, 1u << 30, [&polls] { return ++polls > 1000; },
+      t0 + 1'010'000'000);
+  EXPECT_EQ(polls, 0);
+  EXPECT_EQ(*src->next_stamp(), t0 + 1'033'333'333);
+  cd::Frame f;
+  ASSERT_EQ(src->read(0, &f).status, cd::ReadStatus::kFrame);
+  EXPECT_EQ(f.index, 31u);
+  EXPECT_EQ(f.bgr.cols, 640);
+}
+
 TEST(SyntheticSource, PrerenderStopsWhenCancelled) {
   int polls = 0;
   EXPECT_THROW(cd::make_synthetic_source(std::string(MSL_SCENARIO_DIR) + "/keeper_lob.yaml", 0, 1u << 30,

@@ -129,7 +129,9 @@ struct FrameOutput {
 /// Multi-target ball track manager; copyable (copy = snapshot), no clock, no globals.
 class TrackManager {
  public:
-  explicit TrackManager(const EstimatorParams& params = EstimatorParams{});
+  /// Tracks are numbered from first_id (the node starts each process elsewhere, so that a respawned
+  /// estimator never reuses an id a consumer still holds).
+  explicit TrackManager(const EstimatorParams& params = EstimatorParams{}, std::uint32_t first_id = 1);
 
   /// One frame: predict, associate, update, prune, then outputs. camera_pose = T_world_camera at the image
   /// stamp (none: frame dropped and counted).
@@ -218,6 +220,7 @@ class TrackManager {
   double segment_nis_threshold_ = 0.0;
   double nis_95_ = 0.0;
   std::vector<Track> tracks_;
+  std::uint32_t first_id_ = 1;
   std::uint32_t next_id_ = 1;
   std::optional<TimeNs> last_stamp_;
   ManagerCounters counters_;
