@@ -19,7 +19,8 @@ RawParticipant::RawParticipant(const runtime::NodeOptions& options, const std::s
   create_participant();
 }
 
-RawParticipant::~RawParticipant() { delete_participant(); }
+// The slots may be gone already (members of the caller destroyed before this): not touched here.
+RawParticipant::~RawParticipant() { delete_participant(false); }
 
 void RawParticipant::create_participant() {
   auto* factory = dds::DomainParticipantFactory::get_instance();
@@ -34,14 +35,15 @@ void RawParticipant::create_participant() {
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create DDS publisher/subscriber");
 }
 
-void RawParticipant::delete_participant() {
+void RawParticipant::delete_participant(bool clear_slots) {
   for (auto& e : endpoints_) {
-    if (e.reader && *e.reader) (*e.reader)->set_listener(nullptr);
+    if (clear_slots && e.reader && *e.reader) (*e.reader)->set_listener(nullptr);
   }
   participant_->set_listener(nullptr);
   participant_->delete_contained_entities();
   dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   participant_ = nullptr;
+  if (!clear_slots) return;
   for (auto& e : endpoints_) {
     if (e.reader) *e.reader = nullptr;
     if (e.writer) *e.writer = nullptr;
@@ -56,7 +58,7 @@ std::optional<std::string> RawParticipant::recover_stuck_handshake() {
   auto peer = peers_.stuck(std::chrono::steady_clock::now(), options_.handshake_timeout_s);
   if (!peer) return {};
   ++recreations_;
-  delete_participant();
+  delete_participant(true);
   peers_.clear();
   create_participant();
   for (const auto& e : endpoints_) create(e);

@@ -74,7 +74,8 @@ class RawParticipant : public eprosima::fastdds::dds::DomainParticipantListener 
   };
   eprosima::fastdds::dds::Topic* topic(const std::string& topic_name, const std::string& type_name);
   void create_participant();
-  void delete_participant();
+  /// clear_slots: stop the readers' listeners first and null every slot (a re-creation).
+  void delete_participant(bool clear_slots);
   void create(const Endpoint& e);
 
   runtime::NodeOptions options_;
