@@ -23,19 +23,25 @@ tail -9 "$work/replay.out"
 grep -q "required process player ended (exit code 0)" "$work/replay.out" || fail "the replay did not end with the recording"
 "$bin/msl-export" "$work/sim.mcap" --topic /ball/tracks --csv "$work/live.csv" >/dev/null || fail "export live"
 "$bin/msl-export" "$work/replay.mcap" --topic /ball/tracks --csv "$work/replay.csv" >/dev/null || fail "export replay"
+# Track ids count from each estimator's start time: tracks are compared by their order of appearance.
 awk -F, '
   /^#/ { next }
-  FILENAME == ARGV[1] { live[$1 "," $2] = $3 " " $4; lx[$1 "," $2] = $12; ly[$1 "," $2] = $13; n_live++; next }
+  FILENAME == ARGV[1] {
+    if (!($2 in live_id)) live_id[$2] = ++live_ids
+    k = $1 "," live_id[$2]
+    live[k] = $3 " " $4; lx[k] = $12; ly[k] = $13; n_live++; next
+  }
   {
     n_replay++
-    k = $1 "," $2
+    if (!($2 in replay_id)) replay_id[$2] = ++replay_ids
+    k = $1 "," replay_id[$2]
     if (!(k in live)) { missing++; next }
     if (live[k] != $3 " " $4) { phase++ }
     dx = lx[k] - $12; dy = ly[k] - $13; e = sqrt(dx * dx + dy * dy); if (e > worst) worst = e
     common++
   }
   END {
-    printf "replay.yaml: %d track rows live, %d replayed, %d at the same frame and id, %d with another phase or " \
+    printf "replay.yaml: %d track rows live, %d replayed, %d at the same frame and track, %d with another phase or " \
            "count, impact points at most %.4f m apart\n", n_live, n_replay, common, phase, worst
     exit !(n_live > 10 && common == n_live && n_replay == n_live && phase == 0 && worst <= 0.01)
   }' "$work/live.csv" "$work/replay.csv" || fail "the replayed tracks are not the live ones"

@@ -63,5 +63,9 @@ replay_rows=$(($(wc -l <"$work/replay_from.csv") - 1))
 echo "live track rows $live_rows, replayed track rows $replay_rows (from stamp $first)"
 confirmed=$(awk -F, '$3 == "ekf" || $3 == "ml"' "$work/live.csv" | wc -l)
 [ "$confirmed" -gt 0 ] || fail "the live run confirmed no track"
-diff "$work/live.csv" "$work/replay_from.csv" >"$work/diff.out" || fail "replayed tracks differ: $(head -20 "$work/diff.out")"
+# Track ids count from each estimator's start time: renumbered in order of appearance before the comparison.
+renumber() { awk -F, -v OFS=, 'NR == 1 { print; next } { if (!($2 in id)) id[$2] = ++n; $2 = id[$2]; print }' "$1"; }
+renumber "$work/live.csv" >"$work/live_n.csv"
+renumber "$work/replay_from.csv" >"$work/replay_n.csv"
+diff "$work/live_n.csv" "$work/replay_n.csv" >"$work/diff.out" || fail "replayed tracks differ: $(head -20 "$work/diff.out")"
 echo "PASS: recorder estimator replay ($confirmed ml/ekf rows identical)"
