@@ -4,6 +4,9 @@
 # and the crashes found (regressions/<target>) through replay_main.cpp, so a fixed crash stays fixed.
 set(fuzz_here ${CMAKE_CURRENT_SOURCE_DIR})
 set(FUZZ_SECONDS 20 CACHE STRING "how long each fuzz test runs [s]")
+# A fixed seed: .ci/run replays the same search every time (a regression check, not a lottery); explore with
+# another seed and longer runs by hand (-DFUZZ_SEED=0 is libFuzzer's random seed).
+set(FUZZ_SEED 1 CACHE STRING "libFuzzer -seed of the fuzz tests")
 # name:library:... (a target is built only when its libraries are).
 set(fuzz_candidates
     "mcap_reader:msl_recorder_core"
@@ -39,7 +42,7 @@ foreach(entry ${fuzz_targets})
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name} ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
     add_test(NAME fuzz.${name}
-             COMMAND fuzz_${name} -max_total_time=${FUZZ_SECONDS} -print_final_stats=1 -max_len=65536
+             COMMAND fuzz_${name} -max_total_time=${FUZZ_SECONDS} -seed=${FUZZ_SEED} -print_final_stats=1 -max_len=65536
                      -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/${name}-
                      ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name} ${fuzz_here}/corpus/${name})
     set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 600)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
@@ -243,11 +244,42 @@ class V4l2Source : public FrameSource {
 
 CameraCalibration load_opencv_calibration(const std::string& path) {
   if (!fs::exists(path)) throw SourceError("calibration: no such file " + path);
+  {
+    // OpenCV 4.6's XML parser dereferences null on a NUL byte in the declaration (found by fuzz_camera_info):
+    // a calibration is text, and small.
+    std::error_code ec;
+    const auto size = fs::file_size(path, ec);
+    if (ec || size > (1u << 20))
+      throw SourceError("calibration: " + path + ": not a calibration file (over 1 MB)");
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.find('\0') != std::string::npos)
+      throw SourceError("calibration: " + path + ": not a text file (NUL byte at " +
+                        std::to_string(text.find('\0')) + ")");
+  }
   // OpenCV throws from open() and from every read of a node of the wrong kind.
   CameraCalibration c;
   try {
     cv::FileStorage fsf(path, cv::FileStorage::READ);
     if (!fsf.isOpened()) throw SourceError("calibration: cannot open " + path);
+    // OpenCV sizes a matrix from its rows/cols keys before it reads the data: a file whose keys are wrong
+    // asked for gigabytes (found by fuzz_camera_info). Small matrices only.
+    const auto small_matrix = [&](const char* key, int max_elements) {
+      const cv::FileNode n = fsf[key];
+      if (n.empty()) return true;
+      const cv::FileNode rows = n["rows"], cols = n["cols"], data = n["data"];
+      const bool ok = n.isMap() && rows.isInt() && cols.isInt() && data.isSeq() &&
+                      static_cast<int>(rows) > 0 && static_cast<int>(cols) > 0 &&
+                      static_cast<long>(static_cast<int>(rows)) * static_cast<int>(cols) <= max_elements &&
+                      static_cast<long>(data.size()) ==
+                          static_cast<long>(static_cast<int>(rows)) * static_cast<int>(cols);
+      if (!ok)
+        throw SourceError("calibration: " + path + ": " + key +
+                          " is not a small opencv-matrix (rows, cols, data)");
+      return true;
+    };
+    small_matrix("camera_matrix", 9);
+    small_matrix("distortion_coefficients", 16);
     cv::Mat k, d;
     fsf["camera_matrix"] >> k;
     fsf["distortion_coefficients"] >> d;
