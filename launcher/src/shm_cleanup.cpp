@@ -4,13 +4,25 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
-#include <regex>
 #include <vector>
 
 namespace msl::launcher {
 
 namespace {
+
+// "fastrtps_" + 16 hex digits + "_el": a segment's lock file.
+bool is_segment_lock(const std::string& name) {
+  const std::string prefix = "fastrtps_", suffix = "_el";
+  if (name.size() != prefix.size() + 16 + suffix.size() || name.rfind(prefix, 0) != 0 ||
+      name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+    return false;
+  return std::all_of(name.begin() + static_cast<std::ptrdiff_t>(prefix.size()),
+                     name.end() - static_cast<std::ptrdiff_t>(suffix.size()),
+                     [](unsigned char c) { return std::isdigit(c) || (c >= 'a' && c <= 'f'); });
+}
 
 // True when somebody holds the lock (the owner is alive); false when we could take it.
 bool locked(const std::filesystem::path& lock_file) {
@@ -25,13 +37,12 @@ bool locked(const std::filesystem::path& lock_file) {
 
 ShmCleanup clean_zombie_shm(const std::string& dir, std::chrono::seconds min_age) {
   namespace fs = std::filesystem;
-  static const std::regex segment_lock("^fastrtps_[0-9a-f]{16}_el$");
   ShmCleanup out;
   std::error_code ec;
   std::vector<fs::path> locks;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
-    if (std::regex_match(name, segment_lock)) locks.push_back(e.path());
+    if (is_segment_lock(name)) locks.push_back(e.path());
   }
   const auto now = fs::file_time_type::clock::now();
   for (const auto& lock : locks) {
