@@ -352,12 +352,21 @@ std::shared_ptr<dds::DataWriter*> Node::make_writer(const std::string& ros_name,
   return spec.slot;
 }
 
+std::string Node::refusal(const char* action) const {
+  const auto& sec = options_.resolved_security;
+  if (!sec || !sec->files) return "";
+  // Access control refuses an endpoint the grant does not name; that is the likely reason with security on.
+  return std::string(": the enclave's permissions (") + sec->files->dir +
+         "/permissions.xml) may not allow to " + action + " it";
+}
+
 dds::DataWriter* Node::create_writer(const WriterSpec& spec) {
   auto* topic = find_or_create_topic(topic_name(spec.ros_name), spec.type());
   dds::DataWriterQos wqos = publisher_->get_default_datawriter_qos();
   apply(spec.qos, wqos);
   auto* writer = publisher_->create_datawriter(topic, wqos);
-  if (!writer) throw std::runtime_error("cannot create a DDS writer on " + topic->get_name());
+  if (!writer)
+    throw std::runtime_error("cannot create a DDS writer on " + topic->get_name() + refusal("publish"));
   writer_guids_.push_back(writer->guid());
   return writer;
 }
@@ -367,7 +376,8 @@ dds::DataReader* Node::create_reader(const Subscription& sub) {
   dds::DataReaderQos rqos = subscriber_->get_default_datareader_qos();
   apply(sub.qos, rqos);
   auto* reader = subscriber_->create_datareader(topic, rqos);
-  if (!reader) throw std::runtime_error("cannot create a DDS reader on " + topic->get_name());
+  if (!reader)
+    throw std::runtime_error("cannot create a DDS reader on " + topic->get_name() + refusal("subscribe"));
   reader_guids_.push_back(reader->guid());
   return reader;
 }

@@ -10,3 +10,10 @@ if(TARGET msl-launch AND TARGET msl-keystore AND TARGET msl_cyclone_peer)
   add_test(NAME integration.security_sim COMMAND ${sec_here}/secured_sim.sh ${sec_bin} ${CMAKE_SOURCE_DIR} 113)
   set_tests_properties(integration.security_sim PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE LABELS realtime)
 endif()
+# Access control between our probes (domain 109): without a grant a valid identity can neither publish nor
+# subscribe a topic.
+if(TARGET msl-keystore AND TARGET msl_probe_pub AND TARGET msl_probe_sub)
+  add_test(NAME integration.security_no_permission
+           COMMAND ${sec_here}/no_permission.sh $<TARGET_FILE_DIR:msl_probe_pub> 109)
+  set_tests_properties(integration.security_no_permission PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+endif()

@@ -269,6 +269,8 @@ class Node {
   std::shared_ptr<eprosima::fastdds::dds::DataWriter*> make_writer(const std::string& ros_name,
                                                                    const Qos& qos, TypeFactory type);
   eprosima::fastdds::dds::DataWriter* create_writer(const WriterSpec& spec);
+  /// Why an endpoint may have been refused (": the enclave's permissions ..." with DDS Security), else "".
+  std::string refusal(const char* action) const;
   eprosima::fastdds::dds::DataReader* create_reader(const Subscription& sub);
   void add_subscription(std::unique_ptr<Subscription> sub);
   /// Participant, publisher, subscriber and the graph writer (the constructor, and a re-creation).
