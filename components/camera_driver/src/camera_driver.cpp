@@ -298,7 +298,9 @@ CameraCalibration load_opencv_calibration(const std::string& path) {
       const int n = std::min<int>(5, static_cast<int>(d.total() * d.channels()));
       for (int i = 0; i < n; ++i) c.distortion[i] = d.ptr<double>()[i];
     }
-  } catch (const cv::Exception& e) {
+  } catch (const SourceError&) {
+    throw;
+  } catch (const std::exception& e) {  // cv::Exception, and std::length_error from OpenCV's YAML parser
     throw SourceError("calibration: cannot parse " + path + ": " + e.what());
   }
   if (c.width <= 0 || c.height <= 0 || !(c.fx > 0) || !(c.fy > 0)) {
