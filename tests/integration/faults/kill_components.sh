@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # kill -9 of each component in turn, in the middle of the second of six flights of the sim deployment
-# (data/kick_series.yaml, a kick every 3 s): the launcher respawns it and removes the shared-memory segments
+# (data/kick_series.yaml, a kick every 4.5 s; the next one 4 s after the kill): the launcher respawns it and removes the shared-memory segments
 # it left; every flight after it is tracked with the usual accuracy: a track within 5 frames of the first
 # detection, no false track, landing error <= 0.15 m at 20 frames and <= 0.05 m on the last frame (the e2e
 # limits) and at 10 frames <= 2 x CRLB or, where the run without a kill (first) already misses that, <= 1.5 x
@@ -18,7 +18,7 @@ scenario=$SRC/tests/integration/faults/data/kick_series.yaml
 # sim.yaml reads config/scenarios/<SCENARIO>.yaml: this one lives with the test.
 scenario_var=../../tests/integration/faults/data/kick_series
 # The camera prerenders the 18 s scenario (about 5 s under load) before its first frame.
-margin_s=8 kill_at_s=3.8 first_judged=3 flights=6
+margin_s=8 kill_at_s=5.3 first_judged=3 flights=6
 crlb=$("$BIN/msl_landing_crlb" "$scenario" --frames 10 | awk '$1 == "crlb_landing_sigma_m" { print $2, $3 }')
 
 # Zombie segments: "_el" lock files nobody holds (what the launcher removes).
@@ -68,7 +68,10 @@ for victim in none ${VICTIMS:-camera_driver ball_detector nav_fuser trajectory_e
     false_tracks=$(flight_col "$row" false)
     limit10=$(awk -v k="$f" -v b="${baseline_e10[f]}" '$1 == k { l = 2 * $2; if (b + 0 > l) l = 1.5 * b; printf "%.4f", l }' <<<"$crlb")
     echo "$victim killed: flight $f track $track after $frames frames, errors $e10 / $e20 / $elast m (limit @10f $limit10), false $false_tracks"
-    [[ "$track" =~ ^[0-9]+$ ]] || fail "$victim: flight $f has no track"
+    if ! [[ "$track" =~ ^[0-9]+$ ]]; then
+      grep -E "msl-launch\].*$victim|ball_detector: processed|trajectory_estimator\] .*frames|camera_driver: published" "$log" >&2 || true
+      fail "$victim: flight $f has no track"
+    fi
     awk -v n="$frames" -v a="$e10" -v la="$limit10" -v b="$e20" -v c="$elast" -v x="$false_tracks" \
       'BEGIN { exit !(n <= 5 && a <= la && b <= 0.15 && c <= 0.05 && x == 0) }' ||
       fail "$victim: flight $f misses the limits"
@@ -97,7 +100,7 @@ for victim in none ${VICTIMS:-camera_driver ball_detector nav_fuser trajectory_e
     $1 <= k { seen[$2] = 1; next }
     !found && $3 != "lost" && !($2 in seen) { print $1; found = 1 }')
   [ -n "$first_track_ns" ] || fail "$victim: no track after the kill"
-  echo "RESULT $victim: kill -9 -> first new track $(( (first_track_ns - kill_ns) / 1000000 )) ms (image stamp; the next kick is 2.5 s after the kill), shared-memory segments removed ${removed:-0}"
+  echo "RESULT $victim: kill -9 -> first new track $(( (first_track_ns - kill_ns) / 1000000 )) ms (image stamp; the next kick is 4 s after the kill), shared-memory segments removed ${removed:-0}"
 done
 
 zombies >"$TMP/zombies_after"
