@@ -42,10 +42,10 @@ foreach(entry ${fuzz_targets})
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name} ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
     add_test(NAME fuzz.${name}
-             COMMAND fuzz_${name} -max_total_time=${FUZZ_SECONDS} -seed=${FUZZ_SEED} -print_final_stats=1 -max_len=65536
+             COMMAND fuzz_${name} -max_total_time=${FUZZ_SECONDS} -seed=${FUZZ_SEED} -timeout=60 -print_final_stats=1 -max_len=65536
                      -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/${name}-
                      ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name} ${fuzz_here}/corpus/${name})
-    set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 600)
+    set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 600 FIXTURES_REQUIRED fuzz_folders)
     list(APPEND all_fuzzers fuzz_${name})
   else()
     add_executable(replay_${name} fuzz_${name}.cpp replay_main.cpp)
@@ -59,4 +59,13 @@ foreach(entry ${fuzz_targets})
 endforeach()
 if(MSL_FUZZ)
   add_custom_target(fuzzers DEPENDS ${all_fuzzers})
+  # The output corpus and artifact folders, made again at test time (libFuzzer stops if one is missing).
+  set(folders ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
+  foreach(entry ${fuzz_targets})
+    string(REPLACE ":" ";" libs ${entry})
+    list(POP_FRONT libs name)
+    list(APPEND folders ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name})
+  endforeach()
+  add_test(NAME fuzz.folders COMMAND ${CMAKE_COMMAND} -E make_directory ${folders})
+  set_tests_properties(fuzz.folders PROPERTIES LABELS fuzz FIXTURES_SETUP fuzz_folders)
 endif()

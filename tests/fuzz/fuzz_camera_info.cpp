@@ -1,8 +1,9 @@
 // libFuzzer: camera models from outside. The first byte picks the input: a CameraInfo's fields as a node
 // receives them (geometry::camera_from_info, then the accepted model projects, undistorts and casts rays on
-// fuzzed points: never a non-finite result it calls valid), or the text of a calibration file (OpenCV
-// YAML/XML, a DATASET.md cam0/sensor.yaml) read by the camera driver: a model or a SourceError /
-// DescriptionError.
+// fuzzed points: never a non-finite result it calls valid), or the text of a DATASET.md cam0/sensor.yaml read
+// by the camera driver: a model or a SourceError / DescriptionError. OpenCV calibration files are left out:
+// OpenCV 4.6's FileStorage itself crashed (null dereference, length_error, gigabyte allocations; checked for
+// now in load_opencv_calibration) and looped forever on a 136-byte file, which no check of ours can stop.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -77,7 +78,7 @@ void from_file(std::uint8_t kind, const std::string& text) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
-  const std::uint8_t kind = data[0] % 4;
+  const std::uint8_t kind = data[0] % 2 == 0 ? 0 : 3;
   if (kind == 0) {
     msl::fuzz::FuzzInput in(data + 1, size - 1);
     from_fields(in);
