@@ -163,6 +163,22 @@ void Renderer::render_background(const geometry::Pose3& pose, double t_s, cv::Ma
     const Eigen::Vector3f c = d.centre_at(t_s).cast<float>(), h = (0.5 * d.size_m).cast<float>();
     boxes.push_back({c - h, c + h, to_f(d.color_bgr)});
   }
+  const auto same_boxes = [&boxes](const std::vector<Box>& cached) {
+    if (cached.size() != boxes.size()) return false;
+    for (std::size_t i = 0; i < boxes.size(); ++i)
+      if (cached[i].lo != boxes[i].lo || cached[i].hi != boxes[i].hi) return false;
+    return true;
+  };
+  {
+    std::lock_guard<std::mutex> lock(background_->mutex);
+    const BackgroundCache& c = *background_;
+    if (c.valid && c.pose.translation == pose.translation && c.pose.rotation.coeffs() == pose.rotation.coeffs() &&
+        same_boxes(c.boxes)) {
+      c.color.copyTo(color);
+      c.depth.copyTo(depth);
+      return;
+    }
+  }
   const Eigen::Vector3f ceiling = to_f(f.ceiling_bgr);
   // Rows are independent: render them in parallel (same result for any thread count).
   cv::parallel_for_(cv::Range(0, height_), [&](const cv::Range& rows) {
@@ -208,6 +224,13 @@ void Renderer::render_background(const geometry::Pose3& pose, double t_s, cv::Ma
       }
     }
   });
+  std::lock_guard<std::mutex> lock(background_->mutex);
+  BackgroundCache& c = *background_;
+  c.valid = true;
+  c.pose = pose;
+  c.boxes = std::move(boxes);
+  color.copyTo(c.color);
+  depth.copyTo(c.depth);
 }
 
 ImageSphereTruth Renderer::render_sphere(TimeNs t, const std::string& name, bool is_ball, double radius_m,
@@ -356,10 +379,20 @@ RenderedFrame Renderer::render(TimeNs t, std::uint64_t noise_key) const {
         render_sphere(t, it.name, it.is_ball, it.radius, it.color, it.mid, it.centres, poses, color, depth);
   }
   if (sc.camera.noise_sigma > 0) {
-    cv::Mat noise(height_, width_, CV_32FC3);
-    cv::RNG rng(mix(sc.seed * 0x100000001b3ull + noise_key));
-    rng.fill(noise, cv::RNG::NORMAL, 0.0, sc.camera.noise_sigma);
-    color += noise;
+    // In bands of rows, each with its own generator: the noise of one frame was half the renderer's time on
+    // one thread; bands keep the image the same whatever the number of threads.
+    constexpr int kBandRows = 16;
+    const std::uint64_t key = mix(sc.seed * 0x100000001b3ull + noise_key);
+    const double sigma = sc.camera.noise_sigma;
+    cv::parallel_for_(cv::Range(0, (height_ + kBandRows - 1) / kBandRows), [&](const cv::Range& bands) {
+      for (int b = bands.start; b < bands.end; ++b) {
+        cv::Mat rows = color.rowRange(b * kBandRows, std::min(height_, (b + 1) * kBandRows));
+        cv::Mat noise(rows.size(), CV_32FC3);
+        cv::RNG rng(mix(key + static_cast<std::uint64_t>(b) * 0x9e3779b97f4a7c15ull));
+        rng.fill(noise, cv::RNG::NORMAL, 0.0, sigma);
+        rows += noise;
+      }
+    });
   }
   color.convertTo(frame.bgr, CV_8UC3);  // rounds and saturates
   return frame;

@@ -4,6 +4,8 @@
 // camera motion. Deterministic: pixel noise is seeded from the scenario seed and a per-frame key.
 #pragma once
 
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -58,8 +60,19 @@ class Renderer {
                                  const std::vector<geometry::Pose3>& poses, cv::Mat& color_img,
                                  cv::Mat& depth) const;
 
+  // The last background with what it was rendered from: a still camera (a goalkeeper waiting) with no
+  // moving box gets the same background every frame, most of a frame's rendering time.
+  struct BackgroundCache {
+    std::mutex mutex;
+    bool valid = false;
+    geometry::Pose3 pose;
+    std::vector<Box> boxes;
+    cv::Mat color, depth;
+  };
+
   const SceneSimulator& sim_;
   int width_ = 0, height_ = 0;
+  std::unique_ptr<BackgroundCache> background_ = std::make_unique<BackgroundCache>();
   std::vector<Eigen::Vector3f> rays_;           // undistorted (x/z, y/z, 1) per pixel, camera optical frame
   std::vector<Box> static_boxes_;               // goals
   std::vector<int> sample_slot_;                // time slot of each sub-sample
