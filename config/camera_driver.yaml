@@ -16,3 +16,5 @@ retry: {initial_s: 0.5, max_s: 8.0}
 exit_at_end: true            # stop when a finite source ends (exit 0) or fails: truncated/corrupt file (exit 1)
 wait_for_subscribers: 0      # matched /camera/image_raw subscribers to wait for before the first frame
 wait_timeout_s: 30.0
+faults: []                   # injected delivery faults (tests): "KIND START_S DURATION_S [VALUE]" on frame stamps
+                             # after time zero: duplicate | reorder (VALUE s late) | burst (VALUE fps) | rate (VALUE fps)

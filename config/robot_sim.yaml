@@ -16,3 +16,5 @@ accel_bias_mps2: [0.0, 0.0, 0.0]
 seed: 0
 joints: {left_wheel: left_wheel, right_wheel: right_wheel, kicker: kicker}
 frames: {base: base_link, world: world}
+faults: []                                     # injected sensor faults (tests): "KIND START_S DURATION_S [VALUE]",
+                                               # imu_stall | joint_time_jump (VALUE s), e.g. ["imu_stall 5.5 0.5"]

@@ -22,6 +22,11 @@ variables:
   SECURITY: "false"
   KEYSTORE: /tmp/msl/keystore
   SECURITY_STRATEGY: Enforce
+  # Injected faults (a YAML list of "KIND START_S DURATION_S [VALUE]", seconds of scenario time): the robot's
+  # imu_stall | joint_time_jump, the camera's duplicate | reorder | burst | rate (ctest -R sensor_faults), e.g.
+  #   --set CAMERA_FAULTS='[burst 5.5 0.3 120]' --set ROBOT_FAULTS='[imu_stall 9.6 0.5]'
+  ROBOT_FAULTS: "[]"
+  CAMERA_FAULTS: "[]"
 security:
   enable: ${SECURITY}
   keystore: ${KEYSTORE}
@@ -41,6 +46,7 @@ processes:
       scenario_path: "${DEPLOYMENT_DIR}/../scenarios/${SCENARIO}.yaml"
       time_zero_ns: ${LAUNCH_TIME_NS}
       time_zero_delay_s: ${START_MARGIN_S}
+      faults: ${ROBOT_FAULTS}
     required: true
 
   - name: camera_driver
@@ -52,6 +58,7 @@ processes:
       time_zero_ns: ${LAUNCH_TIME_NS}
       time_zero_delay_s: ${START_MARGIN_S}
       exit_at_end: true
+      faults: ${CAMERA_FAULTS}
     required: true
     # A respawned camera joins the scenario where it is (it skips the frames it missed).
     respawn: {policy: on-failure, max_retries: 3}

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <vector>
 
+#include "msl/common/ros_time.hpp"
+
 namespace msl::ball_detector {
 
 void declare_parameters(params::ParameterSet& p, NodeConfig* c) {
@@ -69,10 +71,11 @@ BallDetectorNode::BallDetectorNode(runtime::Node& node, const NodeConfig& config
     debug_pub_ =
         node_.create_publisher<sensor_msgs::msg::ImagePubSubType>(config_.debug_topic, qos::sensor_data(1));
   }
-  for (const char* k : {"frames_received", "frames_processed", "frames_dropped_empty",
-                        "frames_dropped_encoding", "frames_dropped_truncated", "candidates_published",
-                        "frames_uncalibrated", "frames_camera_size_mismatch", "calibrated_fits",
-                        "calibrated_fit_fallbacks", "camera_info_received", "camera_info_rejected"}) {
+  for (const char* k :
+       {"frames_received", "frames_processed", "frames_dropped_empty", "frames_dropped_encoding",
+        "frames_dropped_truncated", "candidates_published", "frames_uncalibrated",
+        "frames_camera_size_mismatch", "calibrated_fits", "calibrated_fit_fallbacks", "camera_info_received",
+        "camera_info_rejected", "frames_missed"}) {
     node_.diagnostics().increment(k, 0);
   }
   node_.diagnostics().set("camera_model", config_.use_camera_info ? "waiting for camera_info" : "off");
@@ -111,6 +114,7 @@ void BallDetectorNode::on_camera_info(const sensor_msgs::msg::CameraInfo& info) 
 void BallDetectorNode::on_image(const sensor_msgs::msg::Image& image) {
   auto& diag = node_.diagnostics();
   diag.increment("frames_received");
+  diag.increment("frames_missed", gaps_.add(runtime::from_ros_time(image.header().stamp())));
   const ImageInput in = image_from_buffer(image.width(), image.height(), image.step(), image.encoding(),
                                           image.data().data(), image.data().size());
   if (in.status != ImageStatus::kOk) {

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "msl/ball_detector/ball_detector.hpp"
+#include "msl/common/frame_gaps.hpp"
 #include "msl/common/node.hpp"
 
 namespace msl::ball_detector {
@@ -45,6 +46,7 @@ class BallDetectorNode {
   std::shared_ptr<runtime::Publisher<msl_msgs::msg::BallCandidateArrayPubSubType>> candidates_pub_;
   std::shared_ptr<runtime::Publisher<sensor_msgs::msg::ImagePubSubType>> debug_pub_;
   std::uint64_t frames_ = 0;
+  FrameGapCounter gaps_;  // frames that never reached us (camera drops, a full queue under load)
   msl_msgs::msg::BallCandidateArray out_;
 };
 

@@ -27,13 +27,14 @@ int main(int argc, char** argv) {
   const auto& diag = node.diagnostics();
   std::printf(
       "ball_detector: processed %llu frames (%llu uncalibrated), %llu candidates, cone fits %llu, cone fit "
-      "fallbacks %llu, camera_info received %llu rejected %llu\n",
+      "fallbacks %llu, camera_info received %llu rejected %llu, frames missed %llu\n",
       static_cast<unsigned long long>(diag.counter("frames_processed")),
       static_cast<unsigned long long>(diag.counter("frames_uncalibrated")),
       static_cast<unsigned long long>(diag.counter("candidates_published")),
       static_cast<unsigned long long>(diag.counter("calibrated_fits")),
       static_cast<unsigned long long>(diag.counter("calibrated_fit_fallbacks")),
       static_cast<unsigned long long>(diag.counter("camera_info_received")),
-      static_cast<unsigned long long>(diag.counter("camera_info_rejected")));
+      static_cast<unsigned long long>(diag.counter("camera_info_rejected")),
+      static_cast<unsigned long long>(diag.counter("frames_missed")));
   return 0;
 }

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "msl/camera_driver/camera_driver.hpp"
+#include "msl/camera_driver/delivery_queue.hpp"
 #include "msl/camera_driver/synthetic_source.hpp"
 #include "msl/common/node.hpp"
 #include "msl/common/ros_time.hpp"
@@ -50,6 +51,7 @@ struct DriverParams {
   bool exit_at_end = true;
   int wait_for_subscribers = 0;
   double wait_timeout_s = 30.0;
+  std::vector<std::string> faults;
 };
 
 sensor_msgs::msg::CameraInfo camera_info(const cd::CameraCalibration& c, const std::string& frame_id) {
@@ -142,10 +144,16 @@ int main(int argc, char** argv) {
       .range(0, 100);
   params.declare("wait_timeout_s", &p.wait_timeout_s, "give up waiting for subscribers after [s] (exit 1)")
       .range(0.1, 3600);
+  params.declare("faults", &p.faults,
+                 "injected delivery faults (tests): 'KIND START_S DURATION_S [VALUE]' on frame stamps after "
+                 "time zero; KIND duplicate | reorder (VALUE s late) | burst (released at VALUE fps) | rate "
+                 "(VALUE fps); see msl/camera_driver/delivery_queue.hpp");
   msl::runtime::NodeOptions options;
   std::optional<msl::robot_description::Camera> robot_camera;
+  std::vector<msl::FaultWindow> faults;
   // What each source needs, checked before anything is opened (also by `--check-params`).
-  const auto check = [&p, &robot_camera] {
+  const auto check = [&p, &robot_camera, &faults] {
+    faults = msl::parse_fault_windows(p.faults, cd::delivery_fault_kinds());
     auto need_file = [](const std::string& key, const std::string& path) {
       if (path.empty()) throw std::invalid_argument("key '" + key + "': required by this source");
       std::error_code ec;
@@ -242,8 +250,39 @@ int main(int argc, char** argv) {
   std::optional<msl::TimeNs> previous_due;
   sensor_msgs::msg::Image image;
   cd::Frame frame;
+  // Every frame goes through the queue: out at its delivery time, or as an injected fault says.
+  cd::DeliveryQueue delivery(faults, time_zero);
+  if (!faults.empty()) {
+    std::string list;
+    for (const auto& f : p.faults) list += (list.empty() ? "" : "; ") + f;
+    node.log().warn("injecting delivery faults: " + list);
+  }
+  bool delivered_since_read = false;  // a frame went out since the last read
+  const auto publish_due = [&] {
+    cd::Frame out;
+    while (delivery.pop_due(msl::runtime::Node::now(), &out)) {
+      delivered_since_read = true;
+      fill_image(out, p.frame_id, &image);
+      if (!image_pub->publish(image)) diag.increment("frames_dropped");
+      diag.increment("frames_published");
+      if (calibration && out.index % 30 == 0) {  // re-stamp camera_info now and then; it is latched anyway
+        info.header().stamp(image.header().stamp());
+        info_pub->publish(info);
+      }
+    }
+    if (!faults.empty()) diag.set("frames_withheld_by_fault", std::to_string(delivery.counters().withheld));
+  };
+  // Waits until `until` (wall clock) or the next queued delivery, whichever comes first, delivering.
+  const auto spin_until = [&](msl::TimeNs until) {
+    publish_due();
+    msl::TimeNs w = until - msl::runtime::Node::now();
+    if (const auto due = delivery.next_due()) w = std::min(w, *due - msl::runtime::Node::now());
+    node.spin_once(std::chrono::nanoseconds(std::clamp<msl::TimeNs>(w, 0, 50'000'000)));
+    publish_due();
+  };
   double backoff = p.retry_initial_s;
   while (node.ok()) {
+    publish_due();
     if (paced) {
       const auto due = source->next_stamp();
       if (due) {
@@ -253,9 +292,15 @@ int main(int argc, char** argv) {
         previous_due = due;
         // Synthetic: start rendering a frame period ahead; the frame goes out at its delivery time below.
         const msl::TimeNs lead = p.source == "synthetic" ? frame_period : 0;
+        // A queued frame due about now goes out before the next one is rendered (rendering blocks).
+        if (const auto queued = delivery.next_due();
+            queued && !delivered_since_read && *queued <= *due + *offset - lead + frame_period / 2) {
+          spin_until(*queued);
+          continue;
+        }
         const msl::TimeNs wait = *due + *offset - lead - msl::runtime::Node::now();
         if (wait > 0) {
-          node.spin_once(std::chrono::nanoseconds(std::min<msl::TimeNs>(wait, 50'000'000)));
+          spin_until(*due + *offset - lead);
           continue;
         }
         // Synthetic: more than a frame period late -> drop this frame (the renderer did not keep up).
@@ -269,20 +314,13 @@ int main(int argc, char** argv) {
     const cd::ReadResult r = source->read(msl::runtime::Node::now(), &frame);
     if (r.status == cd::ReadStatus::kFrame) {
       backoff = p.retry_initial_s;
-      if (p.source == "synthetic") {
-        const msl::TimeNs deliver = frame.stamp + msl::from_seconds(p.synthetic_delivery_s);
-        for (msl::TimeNs w = deliver - msl::runtime::Node::now(); w > 0 && node.ok();
-             w = deliver - msl::runtime::Node::now())
-          node.spin_once(std::chrono::nanoseconds(std::min<msl::TimeNs>(w, 50'000'000)));
-      }
+      const msl::TimeNs deliver = p.source == "synthetic"
+                                      ? frame.stamp + msl::from_seconds(p.synthetic_delivery_s)
+                                      : msl::runtime::Node::now();
       frame.stamp += restamp;
-      fill_image(frame, p.frame_id, &image);
-      if (!image_pub->publish(image)) diag.increment("frames_dropped");
-      diag.increment("frames_published");
-      if (calibration && frame.index % 30 == 0) {  // re-stamp camera_info now and then; it is latched anyway
-        info.header().stamp(image.header().stamp());
-        info_pub->publish(info);
-      }
+      delivered_since_read = false;
+      delivery.push(std::move(frame), deliver);
+      publish_due();
       node.spin_once(std::chrono::nanoseconds(0));
     } else if (r.status == cd::ReadStatus::kSkipped) {
       node.log().error(r.message);
@@ -307,19 +345,29 @@ int main(int argc, char** argv) {
       diag.set_status(msl::runtime::Level::kError, r.message);
       exit_code = 1;
       if (p.exit_at_end) break;
-      while (node.ok()) node.spin_once(std::chrono::milliseconds(100));
+      while (node.ok()) spin_until(msl::runtime::Node::now() + 100'000'000);
     } else {
       node.log().info(r.message);
       diag.set_status(msl::runtime::Level::kOk, r.message);
       if (p.exit_at_end) break;
-      while (node.ok()) node.spin_once(std::chrono::milliseconds(100));
+      while (node.ok()) spin_until(msl::runtime::Node::now() + 100'000'000);
     }
   }
+  // Frames still queued (a fault holding them, or the last one) go out before the end.
+  while (!delivery.empty() && signals.received() == 0) spin_until(*delivery.next_due());
   for (int i = 0; i < 10; ++i) node.spin_once(std::chrono::milliseconds(20));
   node.publish_diagnostics();
   std::printf("camera_driver: published %llu frames, dropped %llu, read errors %llu\n",
               static_cast<unsigned long long>(diag.counter("frames_published")),
               static_cast<unsigned long long>(diag.counter("frames_dropped")),
               static_cast<unsigned long long>(diag.counter("read_errors")));
+  if (!faults.empty()) {
+    const cd::DeliveryCounters& c = delivery.counters();
+    std::printf(
+        "camera_driver: faults: %llu frames duplicated, %llu reordered, %llu held for a burst, %llu "
+        "withheld\n",
+        static_cast<unsigned long long>(c.duplicated), static_cast<unsigned long long>(c.reordered),
+        static_cast<unsigned long long>(c.burst_held), static_cast<unsigned long long>(c.withheld));
+  }
   return exit_code;
 }

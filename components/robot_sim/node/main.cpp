@@ -11,6 +11,7 @@
 #include <cmath>
 #include <memory>
 
+#include "msl/common/fault_windows.hpp"
 #include "msl/common/node.hpp"
 #include "msl/common/ros_time.hpp"
 #include "msl/common/signals.hpp"
@@ -84,7 +85,9 @@ int main(int argc, char** argv) {
   std::unique_ptr<msl::robot_sim::SensorSimulator> sensors;
   msl::robot_sim::RobotDataset dataset;
   msl::robot_sim::SensorParams sp;
+  std::vector<msl::FaultWindow> faults;
   const auto load_source = [&] {
+    faults = msl::parse_fault_windows(p.faults, msl::robot_sim::robot_sim_fault_kinds());
     if (p.source == "scenario") {
       scene = std::make_shared<const msl::scene::SceneSimulator>(msl::scene::load_scenario(p.scenario_path));
       sp = msl::robot_sim::sensor_params_from(scene->scenario(), p.encoder_ticks_per_rev);
@@ -129,6 +132,27 @@ int main(int argc, char** argv) {
                   " ns, publishing " + node.topic_name(msl::topics::kJointStates.name) + " + " +
                   node.topic_name(msl::topics::kImu.name));
   node.diagnostics().set_status(msl::runtime::Level::kOk, "publishing");
+  if (!faults.empty()) {
+    std::string list;
+    for (const auto& f : p.faults) list += (list.empty() ? "" : "; ") + f;
+    node.log().warn("injecting sensor faults: " + list);
+  }
+  std::uint64_t imu_withheld = 0, joints_shifted = 0;
+  // t: the sample's scenario time (where fault windows are).
+  const auto publish_imu = [&](const msl::robot_sim::ImuReading& r, TimeNs t, TimeNs stamp) {
+    if (msl::active_fault(faults, "imu_stall", t)) {
+      node.diagnostics().set("imu_withheld_by_fault", std::to_string(++imu_withheld));
+      return;
+    }
+    imu_pub->publish(imu_message(r, stamp, p, gyro_var, accel_var));
+  };
+  const auto publish_joints = [&](const msl::robot_sim::JointReading& j, TimeNs t, TimeNs stamp) {
+    if (const auto* jump = msl::active_fault(faults, "joint_time_jump", t)) {
+      stamp += msl::from_seconds(jump->value);
+      node.diagnostics().set("joints_shifted_by_fault", std::to_string(++joints_shifted));
+    }
+    joints_pub->publish(joint_message(j, stamp, p));
+  };
   std::size_t next_joint = 0, next_imu = 0;
   std::int64_t next_truth = 0;
   while (node.ok()) {
@@ -141,10 +165,10 @@ int main(int argc, char** argv) {
       std::size_t ij = 0, ii = 0;
       while (ij < batch.joints.size() || ii < batch.imu.size()) {
         if (ii >= batch.imu.size() || (ij < batch.joints.size() && batch.joints[ij].t <= batch.imu[ii].t)) {
-          joints_pub->publish(joint_message(batch.joints[ij], time_zero + batch.joints[ij].t, p));
+          publish_joints(batch.joints[ij], batch.joints[ij].t, time_zero + batch.joints[ij].t);
           ++ij;
         } else {
-          imu_pub->publish(imu_message(batch.imu[ii], time_zero + batch.imu[ii].t, p, gyro_var, accel_var));
+          publish_imu(batch.imu[ii], batch.imu[ii].t, time_zero + batch.imu[ii].t);
           ++ii;
         }
       }
@@ -183,9 +207,9 @@ int main(int argc, char** argv) {
         const TimeNs td = joint_first ? dataset.joints[next_joint].t : dataset.imu[next_imu].t;
         if (td - dataset.epoch > t) break;
         if (joint_first) {
-          joints_pub->publish(joint_message(dataset.joints[next_joint++], stamp_of(td), p));
+          publish_joints(dataset.joints[next_joint++], td - dataset.epoch, stamp_of(td));
         } else {
-          imu_pub->publish(imu_message(dataset.imu[next_imu++], stamp_of(td), p, gyro_var, accel_var));
+          publish_imu(dataset.imu[next_imu++], td - dataset.epoch, stamp_of(td));
         }
       }
       if (next_joint >= dataset.joints.size() && next_imu >= dataset.imu.size()) {
@@ -201,5 +225,9 @@ int main(int argc, char** argv) {
   std::printf("robot_sim: published %llu joint states, %llu imu samples\n",
               static_cast<unsigned long long>(joints_pub->published()),
               static_cast<unsigned long long>(imu_pub->published()));
+  if (!faults.empty())
+    std::printf("robot_sim: faults: %llu imu samples withheld, %llu joint stamps shifted\n",
+                static_cast<unsigned long long>(imu_withheld),
+                static_cast<unsigned long long>(joints_shifted));
   return 0;
 }

@@ -28,6 +28,10 @@ void declare_parameters(params::ParameterSet& s, RobotSimNodeParams* p) {
   s.declare("joints.kicker", &p->kicker_joint, "JointState name of the upper-body joint");
   s.declare("frames.base", &p->base_frame, "frame_id of joints and IMU");
   s.declare("frames.world", &p->world_frame, "frame_id of ground truth");
+  s.declare(
+      "faults", &p->faults,
+      "injected sensor faults (tests): 'KIND START_S DURATION_S [VALUE]' on the scenario timeline; KIND "
+      "imu_stall (no IMU sample) | joint_time_jump (joint stamps VALUE s off)");
 }
 
 }  // namespace msl::robot_sim

@@ -32,7 +32,16 @@ struct RobotSimNodeParams {
   std::string kicker_joint = "kicker";
   std::string base_frame = "base_link";  ///< frame_id of joints and IMU
   std::string world_frame = "world";     ///< frame_id of the ground truth
+  /// Injected sensor faults (tests): "KIND START_S DURATION_S [VALUE]" on the scenario timeline; KIND
+  /// imu_stall (no IMU sample in the window) | joint_time_jump (joint stamps in the window VALUE s off).
+  std::vector<std::string> faults;
 };
+
+/// The fault kinds robot_sim injects.
+inline const std::vector<std::string>& robot_sim_fault_kinds() {
+  static const std::vector<std::string> kinds{"imu_stall", "joint_time_jump"};
+  return kinds;
+}
 
 void declare_parameters(params::ParameterSet& set, RobotSimNodeParams* p);
 

@@ -231,7 +231,7 @@ void EstimatorNode::on_candidates(const msl_msgs::msg::BallCandidateArray& msg) 
         BallCandidate{c.u(), c.v(), c.radius(), c.centre_sigma(), c.radius_sigma(), c.score()});
   }
   node_.diagnostics().increment("frames_received");
-  if (!finite(static_cast<double>(frame.stamp))) return;
+  node_.diagnostics().increment("frames_missed", gaps_.add(frame.stamp));
   pending_.push_back(std::move(frame));
   // Bounded: a stalled pose source must not grow the queue without limit.
   while (pending_.size() > 64) {
@@ -324,7 +324,9 @@ void EstimatorNode::publish(const FrameOutput& out) {
 std::string EstimatorNode::summary() const {
   const ManagerCounters& c = manager_.counters();
   return "frames " + std::to_string(c.frames_processed) + " processed, " +
-         std::to_string(c.frames_dropped_no_pose) + " without pose; candidates " +
+         std::to_string(c.frames_dropped_no_pose) + " without pose, " +
+         std::to_string(c.frames_dropped_out_of_order) + " out of order, " +
+         std::to_string(node_.diagnostics().counter("frames_missed")) + " missed; candidates " +
          std::to_string(c.candidates_in) + "; tracks " + std::to_string(c.tracks_created) + " created, " +
          std::to_string(c.tracks_confirmed) + " confirmed; rejected " +
          std::to_string(c.tracks_rejected_outside_field) + " outside field, " +

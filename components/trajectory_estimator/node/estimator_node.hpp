@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "estimator_params.hpp"
+#include "msl/common/frame_gaps.hpp"
 #include "msl/common/node.hpp"
 #include "msl/geometry/camera_model.hpp"
 #include "msl/geometry/pose_history.hpp"
@@ -58,6 +59,7 @@ class EstimatorNode {
   std::map<std::string, Link> tf_links_;          // by child frame
   std::deque<std::pair<TimeNs, double>> kicker_;  // pose_source odom: (stamp, angle [rad]), increasing
   std::deque<PendingFrame> pending_;
+  FrameGapCounter gaps_;  // candidate frames that never reached us
   std::shared_ptr<runtime::Publisher<msl_msgs::msg::BallTrackArrayPubSubType>> tracks_pub_;
   std::shared_ptr<runtime::Publisher<visualization_msgs::msg::MarkerArrayPubSubType>> markers_pub_;
 };

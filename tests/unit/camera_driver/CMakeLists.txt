@@ -1,4 +1,4 @@
-add_executable(test_camera_driver test_camera_driver.cpp)
+add_executable(test_camera_driver test_camera_driver.cpp test_delivery_queue.cpp)
 target_link_libraries(test_camera_driver PRIVATE msl_camera_driver_core msl_camera_synthetic msl_scene opencv_videoio GTest::gtest_main)
 target_compile_definitions(test_camera_driver PRIVATE MSL_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/config/scenarios")
 gtest_discover_tests(test_camera_driver TEST_PREFIX camera_driver. DISCOVERY_TIMEOUT 60)

@@ -1,5 +1,5 @@
-add_executable(test_common test_params.cpp)
-target_link_libraries(test_common PRIVATE msl_params GTest::gtest_main)
+add_executable(test_common test_params.cpp test_frame_gaps.cpp test_fault_windows.cpp)
+target_link_libraries(test_common PRIVATE msl_params msl_common_core GTest::gtest_main)
 gtest_discover_tests(test_common TEST_PREFIX common.)
 
 if(MSL_WITH_DDS)
