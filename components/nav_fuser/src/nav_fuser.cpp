@@ -107,7 +107,8 @@ void NavFuser::start_timeline(TimeNs stamp) {
 
 InputStatus NavFuser::add_imu(const ImuSample& sample) {
   ++diagnostics_.imu_received;
-  if (!std::isfinite(sample.gyro_radps.z()) || !stamp_in_range(sample.stamp)) {
+  // The accelerometer is not fused, but a sample with a non-finite one is broken as a whole.
+  if (!sample.gyro_radps.allFinite() || !sample.accel_mps2.allFinite() || !stamp_in_range(sample.stamp)) {
     ++diagnostics_.rejected_non_finite;
     return InputStatus::kNonFinite;
   }

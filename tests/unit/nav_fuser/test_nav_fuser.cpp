@@ -345,5 +345,21 @@ TEST(NavFuserInput, StampsOutsideAnyRosTimeAreRejectedAsNonFinite) {
   EXPECT_EQ(fuser.diagnostics().rejected_non_finite, 2u);
 }
 
+// Found by the bad_messages sweep: an IMU sample with an infinite accelerometer was fused (only gyro z was
+// checked, though the accelerometer was documented as checked).
+TEST(NavFuserInput, ANonFiniteValueAnywhereInAnImuSampleRejectsIt) {
+  NavFuser fuser;
+  ImuSample imu;
+  imu.stamp = 1'000'000'000;
+  imu.accel_mps2.z() = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(fuser.add_imu(imu), InputStatus::kNonFinite);
+  imu.accel_mps2.z() = 9.81;
+  imu.gyro_radps.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(fuser.add_imu(imu), InputStatus::kNonFinite);
+  imu.gyro_radps.x() = 0.0;
+  EXPECT_EQ(fuser.add_imu(imu), InputStatus::kAccepted);
+  EXPECT_EQ(fuser.diagnostics().rejected_non_finite, 2u);
+}
+
 }  // namespace
 }  // namespace msl::nav_fuser
