@@ -141,6 +141,12 @@ void declare_node_options(params::ParameterSet& params, NodeOptions* o) {
                "DDS Security: a peer neither authenticated nor refused this long after its discovery (a lost "
                "handshake) makes the node re-create its participant; 0 = never [s]")
       .range(0.0, 3600.0);
+  params
+      .declare("node.stream_timeout_s", &o->stream_timeout_s,
+               "a subscription that was receiving, went silent and got a new writer that sends nothing this "
+               "long makes the node re-create its participant (Fast DDS shared memory stuck after a writer "
+               "was killed); 0 = never [s]")
+      .range(0.0, 3600.0);
 }
 
 std::optional<int> load_parameters(int argc, char** argv, params::ParameterSet& params, NodeOptions* options,
@@ -287,6 +293,7 @@ void Node::recover_stuck_handshake() {
   const auto now = std::chrono::steady_clock::now();
   if (now < next_handshake_check_) return;
   next_handshake_check_ = now + std::chrono::seconds(1);
+  recover_stuck_stream(now);
   const auto& sec = options_.resolved_security;
   if (!sec || !sec->files || options_.handshake_timeout_s <= 0 || recreations_ >= kMaxRecreations) return;
   const auto peer = peers_->watch.stuck(now, options_.handshake_timeout_s);
@@ -302,6 +309,28 @@ void Node::recover_stuck_handshake() {
   recreate_participant();
 }
 
+void Node::recover_stuck_stream(std::chrono::steady_clock::time_point now) {
+  if (options_.stream_timeout_s <= 0 || recreations_ >= runtime::PeerWatch::kMaxRecreations) return;
+  const auto timeout = std::chrono::duration<double>(options_.stream_timeout_s);
+  for (auto& s : subscriptions_) {
+    // Armed only for a stream that was flowing: a writer that matched before its first sample is no sign.
+    if (!s->last_sample || !s->writer_matched_at || *s->last_sample >= *s->writer_matched_at ||
+        s->writers_now == 0 || now - *s->writer_matched_at < timeout)
+      continue;
+    ++recreations_;
+    std::ostringstream message;
+    message
+        << topic_name(s->ros_name) << ": a new writer matched " << options_.stream_timeout_s
+        << " s ago and sent nothing, and the stream stopped before it (Fast DDS shared memory stuck after "
+           "a writer was killed?): re-creating this node's participant ("
+        << recreations_ << " of at most " << runtime::PeerWatch::kMaxRecreations << ")";
+    log_.warn(message.str());
+    diagnostics_.increment("dds_participant_recreations");
+    recreate_participant();
+    return;
+  }
+}
+
 void Node::recreate_participant() {
   delete_participant();
   peers_->watch.clear();
@@ -309,6 +338,8 @@ void Node::recreate_participant() {
   for (auto& w : writers_) *w.slot = create_writer(w);
   for (auto& s : subscriptions_) {
     s->reader = create_reader(*s);
+    s->writers_matched = s->writers_now = 0;  // the new reader counts its own matches
+    s->writer_matched_at.reset();
     auto& condition = s->reader->get_statuscondition();
     condition.set_enabled_statuses(dds::StatusMask::data_available());
     waitset_.attach_condition(condition);
@@ -440,7 +471,16 @@ bool Node::spin_once(std::chrono::nanoseconds timeout) {
   waitset_.wait(active, eprosima::fastrtps::Duration_t(static_cast<int32_t>(wait.count() / 1000000000),
                                                        static_cast<uint32_t>(wait.count() % 1000000000)));
   // Drain every reader, not only the triggered ones: cheap, and no sample waits for the next wake-up.
-  for (auto& s : subscriptions_) s->drain();
+  now = std::chrono::steady_clock::now();
+  for (auto& s : subscriptions_) {
+    dds::SubscriptionMatchedStatus status;
+    if (s->reader->get_subscription_matched_status(status) == ReturnCode_t::RETCODE_OK) {
+      if (status.total_count > s->writers_matched) s->writer_matched_at = now;
+      s->writers_matched = status.total_count;
+      s->writers_now = status.current_count;
+    }
+    if (s->drain() > 0) s->last_sample = now;
+  }
   recover_stuck_handshake();
   now = std::chrono::steady_clock::now();
   for (auto& t : timers_) {

@@ -88,7 +88,6 @@ msl_msgs::msg::BallTrack to_msg(const TrackOutput& t) {
   return m;
 }
 
-bool finite(double v) { return std::isfinite(v); }
 
 }  // namespace
 

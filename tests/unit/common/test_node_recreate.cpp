@@ -1,5 +1,6 @@
 // Real DDS in one process (domain 119): a node that re-creates its participant (what it does when a peer's
-// DDS Security handshake is stuck) keeps its publishers and subscriptions working on the new participant.
+// DDS Security handshake is stuck, or a stream is) keeps its publishers and subscriptions working on the new
+// participant; when a stream that was flowing gets a new writer that sends nothing, the node re-creates it.
 #include <gtest/gtest.h>
 #include <msl_msgs/msg/BallStatePubSubTypes.h>
 
@@ -58,6 +59,45 @@ TEST(NodeRecreate, PublishersAndSubscriptionsSurviveANewParticipant) {
   ASSERT_TRUE(send_until_received(3)) << "after the sender re-created its participant";
   EXPECT_GE(pub->published(), 3u);
   EXPECT_EQ(pub->failed(), 0u);
+}
+
+// A writer killed with SIGKILL can leave Fast DDS shared memory stuck, so its respawn's samples never come.
+// Stood in for by a new writer that sends nothing: the same signature (a stream that stopped, a new writer,
+// silence), without the Fast DDS fault itself.
+TEST(NodeRecreate, AStreamWhoseNewWriterSendsNothingRecreatesTheParticipantOnce) {
+  NodeOptions receiver_options = options_for("stream_receiver");
+  receiver_options.stream_timeout_s = 1.0;
+  Node receiver(receiver_options);
+  const msl::Qos reliable{msl::Reliability::kReliable, msl::Durability::kVolatile, 10};
+  int received = 0;
+  receiver.create_subscription<msl_msgs::msg::BallStatePubSubType>(
+      "/test/stream", reliable,
+      [&](const msl_msgs::msg::BallState&, const msl::runtime::SampleMeta&) { ++received; });
+  const auto recreations = [&] { return receiver.diagnostics().counter("dds_participant_recreations"); };
+  {
+    Node first(options_for("stream_first_writer"));
+    auto pub = first.create_publisher<msl_msgs::msg::BallStatePubSubType>("/test/stream", reliable);
+    ASSERT_TRUE(spin_until(first, receiver, [&] {
+      if (pub->matched() > 0) pub->publish(msl_msgs::msg::BallState{});
+      return received >= 3;
+    }));
+  }
+  // What the first writer still had in flight arrives now (a respawn takes longer than this).
+  for (int i = 0; i < 30; ++i) receiver.spin_once(std::chrono::milliseconds(10));
+  // A silent writer that matched while the stream was flowing would be no sign: this one comes after.
+  Node second(options_for("stream_second_writer"));
+  auto silent = second.create_publisher<msl_msgs::msg::BallStatePubSubType>("/test/stream", reliable);
+  ASSERT_TRUE(spin_until(second, receiver, [&] { return silent->matched() > 0; }));
+  EXPECT_EQ(recreations(), 0u);
+  EXPECT_TRUE(spin_until(second, receiver, [&] { return recreations() == 1; }))
+      << "no re-creation after the new writer's silence";
+  // The re-created participant hears the writer as soon as it speaks, and does not re-create again.
+  const int before = received;
+  EXPECT_TRUE(spin_until(second, receiver, [&] {
+    if (silent->matched() > 0) silent->publish(msl_msgs::msg::BallState{});
+    return received > before;
+  }));
+  EXPECT_EQ(recreations(), 1u);
 }
 
 }  // namespace

@@ -48,6 +48,10 @@ struct NodeOptions {
   /// With DDS Security: a participant discovered this long ago that is neither authenticated nor refused
   /// makes the node re-create its participant (Fast DDS 2.9 can lose a handshake for good); 0 = never.
   double handshake_timeout_s = 6.0;
+  /// A subscription that was receiving, went silent, and got a new writer that sends nothing this long makes
+  /// the node re-create its participant (Fast DDS 2.9's shared memory can stay stuck after the previous
+  /// writer's process was killed with SIGKILL); 0 = never.
+  double stream_timeout_s = 3.0;
   std::optional<security::Settings>
       security;  ///< DDS Security; unset: the ROS_SECURITY_* environment (SROS2)
   /// The enclave's files checked and chosen (load_parameters does it, so a bad keystore is a configuration
@@ -227,6 +231,12 @@ class Node {
     Qos qos;
     TypeFactory type;
     eprosima::fastdds::dds::DataReader* reader = nullptr;
+    // For the stuck-stream check (updated every spin, so their order is the order of events): when a sample
+    // last came, how many writers ever matched and are matched now, when one last matched.
+    std::optional<std::chrono::steady_clock::time_point> last_sample;
+    std::int32_t writers_matched = 0;
+    std::int32_t writers_now = 0;
+    std::optional<std::chrono::steady_clock::time_point> writer_matched_at;
   };
   /// What re-creates a writer with the participant.
   struct WriterSpec {
@@ -280,6 +290,9 @@ class Node {
   /// recreate_participant() when a peer's DDS Security handshake is stuck (checked once a second from
   /// spin_once; at most kMaxRecreations times).
   void recover_stuck_handshake();
+  /// recreate_participant() when a subscription's new writer sends nothing (see stream_timeout_s); checked
+  /// with the handshake, within the same kMaxRecreations.
+  void recover_stuck_stream(std::chrono::steady_clock::time_point now);
 
   NodeOptions options_;
   Logger log_;
