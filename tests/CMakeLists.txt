@@ -18,6 +18,7 @@ add_subdirectory(fuzz)
 
 if(MSL_WITH_DDS)
   add_subdirectory(benchmarks/pipeline)
+  add_subdirectory(benchmarks/soak)
   add_subdirectory(interop)
   add_subdirectory(integration)
   if(TARGET msl_trajectory_estimator)
