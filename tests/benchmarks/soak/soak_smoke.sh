@@ -1,18 +1,19 @@
 #!/usr/bin/env bash
-# soak.sh for half a minute: it exits 0, samples every process of the deployment each second and judges every
-# kick (6 in 30 s) with tracked flights in its table.
+# soak.sh for half a minute (warm-up 5 s): it exits 0, samples every process of the deployment each second
+# and judges and tracks every kick.
 # usage: soak_smoke.sh BIN DOMAIN_ID
 set -euo pipefail
 BIN=$1 DOMAIN=$2
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
-"$(dirname "$0")/soak.sh" "$BIN" 0.5 "$out" "$DOMAIN" | tee "$out/report.txt" || fail "soak.sh failed"
+WARMUP_S=5 "$(dirname "$0")/soak.sh" "$BIN" 0.5 "$out" "$DOMAIN" | tee "$out/report.txt" || fail "soak.sh failed"
 for name in msl_camera_driv msl_ball_detect msl_nav_fuser msl_trajectory_ msl_recorder msl_robot_sim; do
   n=$(grep -c ",$name," "$out/samples.csv" || true)
   ((n >= 20)) || fail "$n samples of $name in 30 s"
 done
-grep -qE '^flights judged: 6 of 6 kicks' "$out/report.txt" || fail "not every kick judged"
+read -r judged kicks <<<"$(sed -nE 's/^flights judged: ([0-9]+) of ([0-9]+) kicks.*/\1 \2/p' "$out/report.txt")"
+((${kicks:-0} >= 6 && ${judged:-0} == kicks)) || fail "${judged:-no} flights judged of ${kicks:-no} kicks"
 tracked=$(awk '/^  [0-9]+ +[0-9]+\/[0-9]+/ { split($2, a, "/"); t += a[1] } END { print t + 0 }' "$out/report.txt")
-((tracked == 6)) || fail "$tracked of 6 flights tracked"
+((tracked == kicks)) || fail "$tracked of $kicks flights tracked"
 echo "PASS: soak.sh ran, sampled every process and tracked every kick"
