@@ -1,9 +1,10 @@
 // libFuzzer: camera models from outside. The first byte picks the input: a CameraInfo's fields as a node
 // receives them (geometry::camera_from_info, then the accepted model projects, undistorts and casts rays on
 // fuzzed points: never a non-finite result it calls valid), or the text of a DATASET.md cam0/sensor.yaml read
-// by the camera driver: a model or a SourceError / DescriptionError. OpenCV calibration files are left out:
-// OpenCV 4.6's FileStorage itself crashed (null dereference, length_error, gigabyte allocations; checked for
-// now in load_opencv_calibration) and looped forever on a 136-byte file, which no check of ours can stop.
+// by the camera driver, or of an OpenCV calibration YAML (read with yaml-cpp): a model or a SourceError /
+// DescriptionError. OpenCV XML calibration files are left out: OpenCV 4.6's FileStorage itself crashed (null
+// dereference, length_error, gigabyte allocations; checked for in load_opencv_calibration) and looped
+// forever on a 136-byte file, which no check of ours can stop (why YAML no longer goes through it).
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -78,12 +79,16 @@ void from_file(std::uint8_t kind, const std::string& text) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
-  const std::uint8_t kind = data[0] % 2 == 0 ? 0 : 3;
+  // 0 and 2: CameraInfo fields; 1: OpenCV calibration YAML; 3: sensor.yaml.
+  const std::uint8_t kind = data[0] % 4 == 2 ? 0 : data[0] % 4;
+  const std::string text(reinterpret_cast<const char*>(data + 1), size - 1);
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (kind == 1 && first != std::string::npos && text[first] == '<') return 0;  // XML: OpenCV's parser
   if (kind == 0) {
     msl::fuzz::FuzzInput in(data + 1, size - 1);
     from_fields(in);
   } else {
-    from_file(kind, std::string(reinterpret_cast<const char*>(data + 1), size - 1));
+    from_file(kind, text);
   }
   return 0;
 }

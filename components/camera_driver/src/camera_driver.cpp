@@ -242,21 +242,89 @@ class V4l2Source : public FrameSource {
 
 }  // namespace
 
+namespace {
+CameraCalibration opencv_yaml_calibration(const std::string& path, std::string text);
+CameraCalibration opencv_xml_calibration(const std::string& path);
+}  // namespace
+
 CameraCalibration load_opencv_calibration(const std::string& path) {
   if (!fs::exists(path)) throw SourceError("calibration: no such file " + path);
-  {
-    // OpenCV 4.6's XML parser dereferences null on a NUL byte in the declaration (found by fuzz_camera_info):
-    // a calibration is text, and small.
-    std::error_code ec;
-    const auto size = fs::file_size(path, ec);
-    if (ec || size > (1u << 20))
-      throw SourceError("calibration: " + path + ": not a calibration file (over 1 MB)");
-    std::ifstream in(path, std::ios::binary);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (text.find('\0') != std::string::npos)
-      throw SourceError("calibration: " + path + ": not a text file (NUL byte at " +
-                        std::to_string(text.find('\0')) + ")");
+  // OpenCV 4.6's XML parser dereferences null on a NUL byte in the declaration (found by fuzz_camera_info):
+  // a calibration is text, and small.
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  if (ec || size > (1u << 20))
+    throw SourceError("calibration: " + path + ": not a calibration file (over 1 MB)");
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.find('\0') != std::string::npos)
+    throw SourceError("calibration: " + path + ": not a text file (NUL byte at " +
+                      std::to_string(text.find('\0')) + ")");
+  CameraCalibration c;
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos || text[first] != '<') {
+    // YAML with yaml-cpp: OpenCV 4.6's own parser looped forever on a 136-byte file (fuzz_camera_info).
+    c = opencv_yaml_calibration(path, text);
+  } else {
+    c = opencv_xml_calibration(path);
   }
+  if (c.width <= 0 || c.height <= 0 || !(c.fx > 0) || !(c.fy > 0)) {
+    throw SourceError("calibration: " + path + ": image size and focal lengths must be positive");
+  }
+  bool finite = std::isfinite(c.fx) && std::isfinite(c.fy) && std::isfinite(c.cx) && std::isfinite(c.cy);
+  for (const double v : c.distortion) finite = finite && std::isfinite(v);
+  if (!finite)
+    throw SourceError("calibration: " + path + ": camera_matrix or distortion_coefficients not finite");
+  return c;
+}
+
+namespace {
+
+// camera_calibration's YAML: "%YAML:1.0" (OpenCV's form of the directive, which yaml-cpp does not take),
+// then image_width, image_height and "!!opencv-matrix" maps {rows, cols, dt, data}.
+CameraCalibration opencv_yaml_calibration(const std::string& path, std::string text) {
+  if (text.rfind("%YAML", 0) == 0) text.erase(0, std::min(text.find('\n'), text.size()));
+  const auto fail = [&path](const std::string& why) -> SourceError {
+    return SourceError("calibration: " + path + ": " + why);
+  };
+  CameraCalibration c;
+  try {
+    const YAML::Node root = YAML::Load(text);
+    if (!root.IsMap()) throw fail("not a YAML map of calibration keys");
+    const auto matrix = [&](const char* key, std::size_t min_size, std::size_t max_size) {
+      std::vector<double> v;
+      const YAML::Node n = root[key];
+      if (!n) return v;
+      const YAML::Node rows = n["rows"], cols = n["cols"], data = n["data"];
+      if (!n.IsMap() || !rows || !cols || !data || !data.IsSequence())
+        throw fail(std::string(key) + " is not an opencv-matrix (rows, cols, data)");
+      const long r = rows.as<long>(), k = cols.as<long>();
+      if (r <= 0 || k <= 0 || r > 16 || k > 16 || static_cast<std::size_t>(r * k) != data.size() ||
+          data.size() < min_size || data.size() > max_size)
+        throw fail(std::string(key) + ": rows x cols must equal the data's " + std::to_string(data.size()) +
+                   " values (" + std::to_string(min_size) + " to " + std::to_string(max_size) + ")");
+      for (const auto& x : data) v.push_back(x.as<double>());
+      return v;
+    };
+    const std::vector<double> k = matrix("camera_matrix", 9, 9);
+    if (k.empty()) throw fail("no camera_matrix");
+    const std::vector<double> d = matrix("distortion_coefficients", 1, 16);
+    if (!root["image_width"] || !root["image_height"]) throw fail("no image_width / image_height");
+    c.width = root["image_width"].as<int>();
+    c.height = root["image_height"].as<int>();
+    c.fx = k[0];
+    c.fy = k[4];
+    c.cx = k[2];
+    c.cy = k[5];
+    c.distortion.assign(5, 0.0);
+    for (std::size_t i = 0; i < std::min<std::size_t>(5, d.size()); ++i) c.distortion[i] = d[i];
+  } catch (const YAML::Exception& e) {
+    throw fail("cannot parse: " + e.msg + " (line " + std::to_string(e.mark.line + 1) + ")");
+  }
+  return c;
+}
+
+CameraCalibration opencv_xml_calibration(const std::string& path) {
   // OpenCV throws from open() and from every read of a node of the wrong kind.
   CameraCalibration c;
   try {
@@ -300,18 +368,13 @@ CameraCalibration load_opencv_calibration(const std::string& path) {
     }
   } catch (const SourceError&) {
     throw;
-  } catch (const std::exception& e) {  // cv::Exception, and std::length_error from OpenCV's YAML parser
+  } catch (const std::exception& e) {  // cv::Exception, and std::length_error from OpenCV's parsers
     throw SourceError("calibration: cannot parse " + path + ": " + e.what());
   }
-  if (c.width <= 0 || c.height <= 0 || !(c.fx > 0) || !(c.fy > 0)) {
-    throw SourceError("calibration: " + path + ": image size and focal lengths must be positive");
-  }
-  bool finite = std::isfinite(c.fx) && std::isfinite(c.fy) && std::isfinite(c.cx) && std::isfinite(c.cy);
-  for (const double v : c.distortion) finite = finite && std::isfinite(v);
-  if (!finite)
-    throw SourceError("calibration: " + path + ": camera_matrix or distortion_coefficients not finite");
   return c;
 }
+
+}  // namespace
 
 CameraCalibration calibration_of(const robot_description::Camera& cam) {
   CameraCalibration c;

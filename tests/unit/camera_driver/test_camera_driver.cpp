@@ -113,6 +113,31 @@ TEST(Calibration, MalformedOpenCvFilesAreSourceErrorsNamingTheFile) {
           .find(p.string()),
       std::string::npos);
   EXPECT_NE(error_of("%YAML:1.0\n---\ncamera_matrix: 3\n").find(p.string()), std::string::npos);
+  // Read with yaml-cpp (OpenCV's YAML parser looped forever on a 136-byte file): the reason, with the key.
+  EXPECT_EQ(
+      error_of("%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n"
+               "  rows: 3\n  cols: 2\n  dt: d\n  data: [500, 0, 320, 0, 500, 240, 0, 0, 1]\n"),
+      "calibration: " + p.string() + ": camera_matrix: rows x cols must equal the data's 9 values (9 to 9)");
+  EXPECT_EQ(error_of("%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"),
+            "calibration: " + p.string() + ": no camera_matrix");
+  EXPECT_NE(error_of("%YAML:1.0\n---\nimage_width: [640\n").find(": cannot parse: "), std::string::npos);
+  EXPECT_EQ(error_of("%YAML:1.0\n---\n- 1\n"),
+            "calibration: " + p.string() + ": not a YAML map of calibration keys");
+  fs::remove(p);
+}
+
+TEST(Calibration, OpenCvXmlStillLoads) {
+  const fs::path p = fs::temp_directory_path() / "msl_camera_driver_calib.xml";
+  {
+    cv::FileStorage fsw(p.string(), cv::FileStorage::WRITE);
+    fsw << "image_width" << 640 << "image_height" << 480;
+    fsw << "camera_matrix" << (cv::Mat_<double>(3, 3) << 510, 0, 322, 0, 511, 238, 0, 0, 1);
+    fsw << "distortion_coefficients" << (cv::Mat_<double>(1, 5) << -0.2, 0.03, 0.0, 0.001, 0.0);
+  }
+  const auto c = cd::load_opencv_calibration(p.string());
+  EXPECT_DOUBLE_EQ(c.fx, 510);
+  EXPECT_DOUBLE_EQ(c.cx, 322);
+  EXPECT_DOUBLE_EQ(c.distortion[0], -0.2);
   fs::remove(p);
 }
 
