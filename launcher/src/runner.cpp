@@ -186,7 +186,10 @@ void Runner::execute(const std::vector<Action>& actions, TimePoint now) {
           continue;
         }
       }
-      const Command command = build_command(d, spec);
+      Command command = build_command(d, spec);
+      // A respawn joins a running system: its nodes expect their streams at once (node.stream_timeout_s).
+      if (const int starts = supervisor_.status()[a.process].starts; starts > 0)
+        command.env["MSL_RESPAWN"] = std::to_string(starts);
       *logs_[a.process] << "----- " << wall_time() << " msl-launch: starting " << shell_quote(command.argv)
                         << "\n";
       Spawned s = spawn_process(command);

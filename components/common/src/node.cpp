@@ -226,7 +226,8 @@ struct Node::ParticipantListener : dds::DomainParticipantListener {
 Node::Node(NodeOptions options)
     : options_(std::move(options)),
       log_(qualified_name(options_.ns, options_.name)),
-      peers_(std::make_unique<ParticipantListener>()) {
+      peers_(std::make_unique<ParticipantListener>()),
+      respawned_(std::getenv("MSL_RESPAWN") != nullptr) {
   if (!options_.resolved_security) resolve_security(&options_);
   create_participant();
   waitset_.attach_condition(wake_);
@@ -313,17 +314,20 @@ void Node::recover_stuck_stream(std::chrono::steady_clock::time_point now) {
   if (options_.stream_timeout_s <= 0 || recreations_ >= runtime::PeerWatch::kMaxRecreations) return;
   const auto timeout = std::chrono::duration<double>(options_.stream_timeout_s);
   for (auto& s : subscriptions_) {
-    // Armed only for a stream that was flowing: a writer that matched before its first sample is no sign.
-    if (!s->last_sample || !s->writer_matched_at || *s->last_sample >= *s->writer_matched_at ||
-        s->writers_now == 0 || now - *s->writer_matched_at < timeout)
+    // Armed only for a stream that was flowing (a writer that matched before its first sample is no sign),
+    // or, in a respawned process, for every stream: the system it joins is running.
+    if (!(s->last_sample || respawned_) || !s->writer_matched_at ||
+        (s->last_sample && *s->last_sample >= *s->writer_matched_at) || s->writers_now == 0 ||
+        now - *s->writer_matched_at < timeout)
       continue;
     ++recreations_;
     std::ostringstream message;
-    message
-        << topic_name(s->ros_name) << ": a new writer matched " << options_.stream_timeout_s
-        << " s ago and sent nothing, and the stream stopped before it (Fast DDS shared memory stuck after "
-           "a writer was killed?): re-creating this node's participant ("
-        << recreations_ << " of at most " << runtime::PeerWatch::kMaxRecreations << ")";
+    message << topic_name(s->ros_name) << ": a " << (s->last_sample ? "new " : "") << "writer matched "
+            << options_.stream_timeout_s << " s ago and sent nothing"
+            << (s->last_sample ? ", and the stream stopped before it" : " to this respawned process")
+            << " (Fast DDS shared memory stuck after a process was killed?): re-creating this node's "
+               "participant ("
+            << recreations_ << " of at most " << runtime::PeerWatch::kMaxRecreations << ")";
     log_.warn(message.str());
     diagnostics_.increment("dds_participant_recreations");
     recreate_participant();

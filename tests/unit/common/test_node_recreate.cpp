@@ -5,6 +5,7 @@
 #include <msl_msgs/msg/BallStatePubSubTypes.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <functional>
 #include <vector>
 
@@ -98,6 +99,29 @@ TEST(NodeRecreate, AStreamWhoseNewWriterSendsNothingRecreatesTheParticipantOnce)
     return received > before;
   }));
   EXPECT_EQ(recreations(), 1u);
+}
+
+// A process msl-launch respawned (MSL_RESPAWN) joins a running system: a matched writer that sends it nothing
+// is the stuck signature even before its first sample; a node started normally waits (start-up margins).
+TEST(NodeRecreate, ARespawnedNodeRecreatesWhenAMatchedWriterSendsItNothing) {
+  const msl::Qos reliable{msl::Reliability::kReliable, msl::Durability::kVolatile, 10};
+  Node writer(options_for("respawn_writer"));
+  auto silent = writer.create_publisher<msl_msgs::msg::BallStatePubSubType>("/test/respawn", reliable);
+  for (const bool respawned : {false, true}) {
+    if (respawned) ::setenv("MSL_RESPAWN", "1", 1);
+    NodeOptions o = options_for(respawned ? "respawned_reader" : "first_reader");
+    o.stream_timeout_s = 1.0;
+    Node reader(o);
+    if (respawned) ::unsetenv("MSL_RESPAWN");
+    reader.create_subscription<msl_msgs::msg::BallStatePubSubType>(
+        "/test/respawn", reliable, [](const msl_msgs::msg::BallState&, const msl::runtime::SampleMeta&) {});
+    const auto recreations = [&] { return reader.diagnostics().counter("dds_participant_recreations"); };
+    const auto start = std::chrono::steady_clock::now();
+    spin_until(writer, reader, [&] {
+      return recreations() > 0 || std::chrono::steady_clock::now() - start > std::chrono::seconds(3);
+    });
+    EXPECT_EQ(recreations(), respawned ? 1u : 0u) << (respawned ? "respawned" : "first start");
+  }
 }
 
 }  // namespace

@@ -50,7 +50,9 @@ struct NodeOptions {
   double handshake_timeout_s = 6.0;
   /// A subscription that was receiving, went silent, and got a new writer that sends nothing this long makes
   /// the node re-create its participant (Fast DDS 2.9's shared memory can stay stuck after the previous
-  /// writer's process was killed with SIGKILL); 0 = never.
+  /// writer's process was killed with SIGKILL); in a process msl-launch respawned (MSL_RESPAWN set), any
+  /// matched writer that sends nothing this long does (the killed process's shared memory, the other way
+  /// round). 0 = never.
   double stream_timeout_s = 3.0;
   std::optional<security::Settings>
       security;  ///< DDS Security; unset: the ROS_SECURITY_* environment (SROS2)
@@ -312,6 +314,7 @@ class Node {
   eprosima::fastdds::dds::DataWriter* graph_writer_ = nullptr;
   std::vector<WriterSpec> writers_;
   int recreations_ = 0;
+  bool respawned_ = false;  // MSL_RESPAWN: started by msl-launch into a running system
   std::chrono::steady_clock::time_point next_handshake_check_{};
   std::vector<eprosima::fastrtps::rtps::GUID_t> reader_guids_, writer_guids_;
 };
