@@ -172,8 +172,8 @@ void Renderer::render_background(const geometry::Pose3& pose, double t_s, cv::Ma
   {
     std::lock_guard<std::mutex> lock(background_->mutex);
     const BackgroundCache& c = *background_;
-    if (c.valid && c.pose.translation == pose.translation && c.pose.rotation.coeffs() == pose.rotation.coeffs() &&
-        same_boxes(c.boxes)) {
+    if (c.valid && c.pose.translation == pose.translation &&
+        c.pose.rotation.coeffs() == pose.rotation.coeffs() && same_boxes(c.boxes)) {
       c.color.copyTo(color);
       c.depth.copyTo(depth);
       return;

@@ -88,7 +88,6 @@ msl_msgs::msg::BallTrack to_msg(const TrackOutput& t) {
   return m;
 }
 
-
 }  // namespace
 
 EstimatorNode::EstimatorNode(runtime::Node& node, const EstimatorParams& core,
