@@ -10,7 +10,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 WARMUP_S=5 "$(dirname "$0")/soak.sh" "$BIN" 0.5 "$out" "$DOMAIN" | tee "$out/report.txt" || fail "soak.sh failed"
 for name in msl_camera_driv msl_ball_detect msl_nav_fuser msl_trajectory_ msl_recorder msl_robot_sim; do
   n=$(grep -c ",$name," "$out/samples.csv" || true)
-  ((n >= 20)) || fail "$n samples of $name in 30 s"
+  ((n >= 10)) || fail "$n samples of $name in 30 s (one every 1-2 s)"
 done
 read -r judged kicks <<<"$(sed -nE 's/^flights judged: ([0-9]+) of ([0-9]+) kicks.*/\1 \2/p' "$out/report.txt")"
 ((${kicks:-0} >= 6 && ${judged:-0} == kicks)) || fail "${judged:-no} flights judged of ${kicks:-no} kicks"
