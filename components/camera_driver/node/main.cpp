@@ -252,11 +252,7 @@ int main(int argc, char** argv) {
   cd::Frame frame;
   // Every frame goes through the queue: out at its delivery time, or as an injected fault says.
   cd::DeliveryQueue delivery(faults, time_zero);
-  if (!faults.empty()) {
-    std::string list;
-    for (const auto& f : p.faults) list += (list.empty() ? "" : "; ") + f;
-    node.log().warn("injecting delivery faults: " + list);
-  }
+  if (!faults.empty()) node.log().warn("injecting delivery faults: " + msl::fault_list(p.faults));
   bool delivered_since_read = false;  // a frame went out since the last read
   const auto publish_due = [&] {
     cd::Frame out;

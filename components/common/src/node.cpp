@@ -289,50 +289,51 @@ void Node::delete_participant() {
   participant_ = nullptr;
 }
 
-void Node::recover_stuck_handshake() {
-  constexpr int kMaxRecreations = runtime::PeerWatch::kMaxRecreations;
+void Node::recover_stuck_participant() {
   const auto now = std::chrono::steady_clock::now();
-  if (now < next_handshake_check_) return;
-  next_handshake_check_ = now + std::chrono::seconds(1);
-  recover_stuck_stream(now);
-  const auto& sec = options_.resolved_security;
-  if (!sec || !sec->files || options_.handshake_timeout_s <= 0 || recreations_ >= kMaxRecreations) return;
-  const auto peer = peers_->watch.stuck(now, options_.handshake_timeout_s);
-  if (!peer) return;
+  if (now < next_recovery_check_) return;
+  next_recovery_check_ = now + std::chrono::seconds(1);
+  constexpr int kMaxRecreations = runtime::PeerWatch::kMaxRecreations;
+  if (recreations_ >= kMaxRecreations) return;
+  std::string why = stuck_stream(now);
+  if (why.empty()) why = stuck_handshake(now);
+  if (why.empty()) return;
   ++recreations_;
-  std::ostringstream message;
-  message << "participant " << *peer << " discovered " << options_.handshake_timeout_s
-          << " s ago is neither authenticated nor refused (a lost DDS Security handshake): re-creating this "
-             "node's participant ("
-          << recreations_ << " of at most " << kMaxRecreations << ")";
-  log_.warn(message.str());
+  log_.warn(why + ": re-creating this node's participant (" + std::to_string(recreations_) + " of at most " +
+            std::to_string(kMaxRecreations) + ")");
   diagnostics_.increment("dds_participant_recreations");
   recreate_participant();
 }
 
-void Node::recover_stuck_stream(std::chrono::steady_clock::time_point now) {
-  if (options_.stream_timeout_s <= 0 || recreations_ >= runtime::PeerWatch::kMaxRecreations) return;
+std::string Node::stuck_handshake(std::chrono::steady_clock::time_point now) const {
+  const auto& sec = options_.resolved_security;
+  if (!sec || !sec->files || options_.handshake_timeout_s <= 0) return "";
+  const auto peer = peers_->watch.stuck(now, options_.handshake_timeout_s);
+  if (!peer) return "";
+  std::ostringstream message;
+  message << "participant " << *peer << " discovered " << options_.handshake_timeout_s
+          << " s ago is neither authenticated nor refused (a lost DDS Security handshake)";
+  return message.str();
+}
+
+std::string Node::stuck_stream(std::chrono::steady_clock::time_point now) const {
+  if (options_.stream_timeout_s <= 0) return "";
   const auto timeout = std::chrono::duration<double>(options_.stream_timeout_s);
-  for (auto& s : subscriptions_) {
+  for (const auto& s : subscriptions_) {
     // Armed only for a stream that was flowing (a writer that matched before its first sample is no sign),
     // or, in a respawned process, for every stream: the system it joins is running.
     if (!(s->last_sample || respawned_) || !s->writer_matched_at ||
         (s->last_sample && *s->last_sample >= *s->writer_matched_at) || s->writers_now == 0 ||
         now - *s->writer_matched_at < timeout)
       continue;
-    ++recreations_;
     std::ostringstream message;
     message << topic_name(s->ros_name) << ": a " << (s->last_sample ? "new " : "") << "writer matched "
             << options_.stream_timeout_s << " s ago and sent nothing"
             << (s->last_sample ? ", and the stream stopped before it" : " to this respawned process")
-            << " (Fast DDS shared memory stuck after a process was killed?): re-creating this node's "
-               "participant ("
-            << recreations_ << " of at most " << runtime::PeerWatch::kMaxRecreations << ")";
-    log_.warn(message.str());
-    diagnostics_.increment("dds_participant_recreations");
-    recreate_participant();
-    return;
+            << " (Fast DDS shared memory stuck after a process was killed?)";
+    return message.str();
   }
+  return "";
 }
 
 void Node::recreate_participant() {
@@ -485,7 +486,7 @@ bool Node::spin_once(std::chrono::nanoseconds timeout) {
     }
     if (s->drain() > 0) s->last_sample = now;
   }
-  recover_stuck_handshake();
+  recover_stuck_participant();
   now = std::chrono::steady_clock::now();
   for (auto& t : timers_) {
     if (now >= t.next) {

@@ -132,11 +132,7 @@ int main(int argc, char** argv) {
                   " ns, publishing " + node.topic_name(msl::topics::kJointStates.name) + " + " +
                   node.topic_name(msl::topics::kImu.name));
   node.diagnostics().set_status(msl::runtime::Level::kOk, "publishing");
-  if (!faults.empty()) {
-    std::string list;
-    for (const auto& f : p.faults) list += (list.empty() ? "" : "; ") + f;
-    node.log().warn("injecting sensor faults: " + list);
-  }
+  if (!faults.empty()) node.log().warn("injecting sensor faults: " + msl::fault_list(p.faults));
   std::uint64_t imu_withheld = 0, joints_shifted = 0;
   // t: the sample's scenario time (where fault windows are).
   const auto publish_imu = [&](const msl::robot_sim::ImuReading& r, TimeNs t, TimeNs stamp) {

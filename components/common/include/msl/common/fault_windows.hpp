@@ -56,6 +56,13 @@ inline std::vector<FaultWindow> parse_fault_windows(const std::vector<std::strin
   return out;
 }
 
+/// The entries as one log line ("a; b").
+inline std::string fault_list(const std::vector<std::string>& specs) {
+  std::string list;
+  for (const auto& f : specs) list += (list.empty() ? "" : "; ") + f;
+  return list;
+}
+
 /// The first window of `kind` holding `t_since_zero`, or null.
 inline const FaultWindow* active_fault(const std::vector<FaultWindow>& faults, const std::string& kind,
                                        TimeNs t_since_zero) {

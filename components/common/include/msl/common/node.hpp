@@ -289,12 +289,12 @@ class Node {
   void create_participant();
   /// Deletes every DDS entity and the participant (the destructor, and a re-creation).
   void delete_participant();
-  /// recreate_participant() when a peer's DDS Security handshake is stuck (checked once a second from
-  /// spin_once; at most kMaxRecreations times).
-  void recover_stuck_handshake();
-  /// recreate_participant() when a subscription's new writer sends nothing (see stream_timeout_s); checked
-  /// with the handshake, within the same kMaxRecreations.
-  void recover_stuck_stream(std::chrono::steady_clock::time_point now);
+  /// recreate_participant() when a peer's DDS Security handshake is stuck or a stream is (see
+  /// stream_timeout_s); checked once a second from spin_once, at most kMaxRecreations times in all.
+  void recover_stuck_participant();
+  /// Why the participant needs re-creating, or "" (each cause).
+  std::string stuck_handshake(std::chrono::steady_clock::time_point now) const;
+  std::string stuck_stream(std::chrono::steady_clock::time_point now) const;
 
   NodeOptions options_;
   Logger log_;
@@ -315,7 +315,7 @@ class Node {
   std::vector<WriterSpec> writers_;
   int recreations_ = 0;
   bool respawned_ = false;  // MSL_RESPAWN: started by msl-launch into a running system
-  std::chrono::steady_clock::time_point next_handshake_check_{};
+  std::chrono::steady_clock::time_point next_recovery_check_{};
   std::vector<eprosima::fastrtps::rtps::GUID_t> reader_guids_, writer_guids_;
 };
 
