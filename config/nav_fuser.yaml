@@ -11,6 +11,10 @@ wheels:
   slip_noise_fraction: 0.002
   yaw_rate_scale_sigma: 0.02
   max_gap_s: 0.2
+  rest_window_s: 0.25        # both wheels within a tick this long: standing still (zero speed and yaw rate)
+  rest_rate_sigma_radps: 1.0e-4
+  rest_speed_sigma_mps: 1.0e-3
+  rest_heading_sigma_rad: 1.0e-4
 gyro:
   noise_density: 1.7e-4      # rad/s/sqrt(Hz)
   bias_random_walk: 2.0e-5   # rad/s^2/sqrt(Hz)

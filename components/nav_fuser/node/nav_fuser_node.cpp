@@ -151,6 +151,7 @@ void NavFuserNode::update_diagnostics() {
   set("wheel_gated", d.wheel_gated);
   set("gyro_gated", d.gyro_gated);
   set("wheel_forced", d.wheel_forced);
+  set("wheel_at_rest", d.wheel_at_rest);
   set("timeline_resets", d.timeline_resets);
   if (odom_pub_) set("odom_published", odom_pub_->published());
   if (const auto& o = fuser_.latest()) {

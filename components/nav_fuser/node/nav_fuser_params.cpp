@@ -21,6 +21,18 @@ void declare_parameters(params::ParameterSet& s, NavFuserNodeParams* p) {
       .range(0, 1);
   s.declare("wheels.max_gap_s", &c.wheels.max_gap_s, "longer joint intervals only re-anchor [s]")
       .range(0.001, 10);
+  s.declare("wheels.rest_window_s", &c.wheels.rest_window_s,
+            "wheels this long within a tick: standing still, zero speed and yaw rate fused; 0 = never [s]")
+      .range(0, 10);
+  s.declare("wheels.rest_rate_sigma_radps", &c.wheels.rest_rate_sigma_radps,
+            "sigma of the zero yaw rate while standing still [rad/s]")
+      .range(1e-7, 1);
+  s.declare("wheels.rest_speed_sigma_mps", &c.wheels.rest_speed_sigma_mps,
+            "sigma of the zero speed while standing still [m/s]")
+      .range(1e-6, 1);
+  s.declare("wheels.rest_heading_sigma_rad", &c.wheels.rest_heading_sigma_rad,
+            "sigma of the heading held while standing still [rad]")
+      .range(1e-7, 1);
   s.declare("gyro.noise_density", &c.gyro.noise_density, "gyro white noise [rad/s/sqrt(Hz)]").range(1e-7, 1);
   s.declare("gyro.bias_random_walk", &c.gyro.bias_random_walk, "gyro bias random walk [rad/s^2/sqrt(Hz)]")
       .range(0, 1);

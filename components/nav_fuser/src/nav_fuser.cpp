@@ -96,6 +96,8 @@ void NavFuser::start_timeline(TimeNs stamp) {
   have_last_ = {false, false};
   jump_count_ = {0, 0};
   odometry_anchor_.reset();
+  rest_anchor_.reset();
+  rest_heading_.reset();
   prev_joints_.reset();
   prev2_joints_.reset();
   last_imu_stamp_.reset();
@@ -130,14 +132,30 @@ InputStatus NavFuser::add_joints(const JointSample& sample) {
   // The wheel increments over an interval give the mean speed and yaw rate over it, which is the rate at its
   // middle: fused there, not at its end (at 1.2 rad/s of turn, fusing at the end lagged the heading 2.7 mrad
   // behind the truth over a 200 Hz interval's half).
+  const WheelParams& w = params_.wheels;
+  const double rest_tolerance = w.encoder_ticks_per_rev > 0
+                                    ? 1.01 * 2.0 * M_PI / static_cast<double>(w.encoder_ticks_per_rev)
+                                    : 3.0 * std::sqrt(2.0) * w.angle_noise_rad;
+  if (!rest_anchor_ || std::abs(sample.left_wheel_rad - rest_anchor_->left_wheel_rad) > rest_tolerance ||
+      std::abs(sample.right_wheel_rad - rest_anchor_->right_wheel_rad) > rest_tolerance)
+    rest_anchor_ = sample;
+  const bool at_rest =
+      w.rest_window_s > 0.0 && to_seconds(sample.stamp - rest_anchor_->stamp) >= w.rest_window_s;
   if (odometry_anchor_) {
     const JointSample& a = *odometry_anchor_;
     const double dt = to_seconds(sample.stamp - a.stamp);
-    if (dt > params_.wheels.max_gap_s) {
+    if (dt > w.max_gap_s) {
       ++diagnostics_.joint_gaps;
     } else if (dt > 0.0) {
-      const WheelOdometry odometry = wheel_odometry(params_.wheels, sample.left_wheel_rad - a.left_wheel_rad,
-                                                    sample.right_wheel_rad - a.right_wheel_rad, dt);
+      WheelOdometry odometry = wheel_odometry(w, sample.left_wheel_rad - a.left_wheel_rad,
+                                              sample.right_wheel_rad - a.right_wheel_rad, dt);
+      if (at_rest) {
+        odometry.z.setZero();
+        odometry.R = Eigen::Vector2d(w.rest_speed_sigma_mps * w.rest_speed_sigma_mps,
+                                     w.rest_rate_sigma_radps * w.rest_rate_sigma_radps)
+                         .asDiagonal();
+        odometry.at_rest = true;
+      }
       enqueue(Pending{a.stamp + (sample.stamp - a.stamp) / 2, Kind::kWheelOdometry, JointSample{},
                       ImuSample{}, odometry});
     }
@@ -236,6 +254,14 @@ void NavFuser::fuse_wheel_odometry(TimeNs stamp, const WheelOdometry& odo) {
     ++diagnostics_.wheel_gated;
     ++wheel_rejections_in_row_;
   }
+  if (!odo.at_rest || !r.accepted) {
+    rest_heading_.reset();
+    return;
+  }
+  if (!rest_heading_) rest_heading_ = ekf_.x()(kTheta);
+  const double sigma = params_.wheels.rest_heading_sigma_rad;
+  if (ekf_.update_heading(*rest_heading_, sigma * sigma, params_.gating.wheel_chi2, false).accepted)
+    ++diagnostics_.wheel_at_rest;
 }
 
 void NavFuser::fuse_joints(const JointSample& s) {

@@ -79,6 +79,14 @@ UpdateResult PlanarEkf::update_wheel(const Eigen::Vector2d& z, const Eigen::Matr
   return update<2>(y, H, R, gate_chi2, force);
 }
 
+UpdateResult PlanarEkf::update_heading(double z, double r, double gate_chi2, bool force) {
+  Eigen::Matrix<double, 1, kStateSize> H = Eigen::Matrix<double, 1, kStateSize>::Zero();
+  H(0, kTheta) = 1.0;
+  const Eigen::Matrix<double, 1, 1> y(wrap_angle(z - x_(kTheta)));
+  const Eigen::Matrix<double, 1, 1> R(r);
+  return update<1>(y, H, R, gate_chi2, force);
+}
+
 UpdateResult PlanarEkf::update_gyro(double z, double r, double gate_chi2, bool force) {
   Eigen::Matrix<double, 1, kStateSize> H = Eigen::Matrix<double, 1, kStateSize>::Zero();
   H(0, kOmega) = 1.0;

@@ -98,6 +98,38 @@ TEST(NavFuserDrive, SixtySecondsWithBiasAndNoise) {
   }
 }
 
+// GIVEN a keeper that turns once and then stands still for 10 minutes, with the gyro bias drifting
+// WHEN fused with the standstill update (wheels within a tick for wheels.rest_window_s), and without it
+// THEN standing still holds the heading (the wheels say it does not turn) where the gyro alone lets it drift
+// with its bias error (the soak saw 9.6 mrad in 30 minutes); the bias is learnt meanwhile. Measured: 0.0006
+// deg of drift over the 590 s with the rest update, 0.068 deg without.
+TEST(NavFuserDrive, StandingStillHoldsTheHeading) {
+  robot_sim::DriveProfile profile;
+  profile.segments = {{1.0, 0.0, 1.0, 0.0}, {600.0, 0.0, 0.0, 0.0}};
+  robot_sim::SensorParams sensors = noisy_sensors(7);
+  sensors.gyro_bias_random_walk = 2e-4;  // 10x the default: a cheap IMU warming up
+  NavFuserParams params = params_for(profile, sensors);
+  // The same seed gives the same first 10 s: the drift is the heading error's change over the stand.
+  const auto drift_deg = [&](const NavFuserParams& p, RunStats* end) {
+    const RunStats start = run_drive(profile, sensors, p, 11.0);
+    *end = run_drive(profile, sensors, p, 601.0);
+    return std::abs(end->final_heading_error_deg - start.final_heading_error_deg);
+  };
+  RunStats with_rest, without;
+  const double drift_with = drift_deg(params, &with_rest);
+  params.wheels.rest_window_s = 0.0;
+  const double drift_without = drift_deg(params, &without);
+  print("standing still", with_rest);
+  print("standing still, no rest update", without);
+  std::printf("heading drift over 590 s standing: %.4f deg with the rest update, %.4f deg without\n",
+              drift_with, drift_without);
+  EXPECT_GT(with_rest.diagnostics.wheel_at_rest, 59000u);  // 100 Hz joints for 600 s, less the window
+  EXPECT_EQ(without.diagnostics.wheel_at_rest, 0u);
+  EXPECT_LE(drift_with, 0.005);
+  EXPECT_GT(drift_without, 5.0 * drift_with);
+  EXPECT_LE(std::abs(with_rest.estimated_bias_radps - with_rest.true_bias_radps), 2e-4);
+}
+
 // GIVEN the same drive with wheels 0.3 % larger than calibrated and a 0.5 % wheel separation error
 // THEN the errors stay inside the same bounds (calibration errors are the real error source of odometry).
 TEST(NavFuserDrive, SmallCalibrationErrors) {

@@ -30,6 +30,7 @@ using geometry::pose_from_row_major;
 struct WheelOdometry {
   Eigen::Vector2d z = Eigen::Vector2d::Zero();      ///< (v [m/s], omega [rad/s]), mean over the interval
   Eigen::Matrix2d R = Eigen::Matrix2d::Identity();  ///< covariance (quantisation + angle noise + micro-slip)
+  bool at_rest = false;  ///< standing still (WheelParams::rest_window_s): z = 0 and the heading is held
 };
 
 /// Differential-drive odometry between two joint samples dt_s apart [s]: v = r (dL + dR) / (2 dt),
@@ -104,6 +105,8 @@ class NavFuser {
   std::array<TimeNs, 2> last_stamp_{0, 0};      // last admitted stamp per stream
   std::array<int, 2> jump_count_{0, 0};         // consecutive time jumps (or stale samples) per stream
   std::optional<JointSample> odometry_anchor_;  // last admitted joint sample: start of the next interval
+  std::optional<JointSample> rest_anchor_;      // first sample of the wheels' current rest (see WheelParams)
+  std::optional<double> rest_heading_;          // heading held while standing still [rad]
   std::optional<JointSample> prev_joints_;      // last fused: the kicker angle
   std::optional<JointSample> prev2_joints_;     // for the kicker rate
   std::optional<TimeNs> last_imu_stamp_;

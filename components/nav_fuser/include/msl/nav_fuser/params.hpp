@@ -18,6 +18,15 @@ struct WheelParams {
       0.02;                ///< extra sigma of the wheel yaw rate as a fraction of it (separation
                            ///< error, tyre scrub in turns): keeps spins from biasing the gyro bias
   double max_gap_s = 0.2;  ///< joint samples further apart only re-anchor odometry [s]
+  /// Standing still: both wheels within one encoder tick (continuous encoders: 3 angle-noise sigmas) of where
+  /// they were this long ago. The wheel update is then a zero speed and yaw rate, and the heading is held at
+  /// its value when the rest began (PX4 EKF2's zero-innovation heading update at rest), with the sigmas
+  /// below: otherwise the gyro carries the heading between wheel samples and it drifts with the bias error
+  /// (9.6 mrad in a 30-min soak). 0 = never.
+  double rest_window_s = 0.25;
+  double rest_rate_sigma_radps = 1e-4;   ///< sigma of the zero yaw rate fused while standing still [rad/s]
+  double rest_speed_sigma_mps = 1e-3;    ///< sigma of the zero speed fused while standing still [m/s]
+  double rest_heading_sigma_rad = 1e-4;  ///< sigma of the held heading fused while standing still [rad]
 };
 
 /// Gyroscope (z axis of the IMU, assumed aligned with base_link z). YAML section `gyro`.

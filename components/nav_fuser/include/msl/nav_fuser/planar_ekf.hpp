@@ -30,6 +30,9 @@ class PlanarEkf {
   /// gate_chi2 unless force.
   UpdateResult update_wheel(const Eigen::Vector2d& z, const Eigen::Matrix2d& R, double gate_chi2, bool force);
 
+  /// Heading update, z = theta [rad] (the innovation wrapped), variance r [rad^2].
+  UpdateResult update_heading(double z, double r, double gate_chi2, bool force);
+
   /// Gyro z update, z = omega + bias [rad/s], variance r [rad^2/s^2].
   UpdateResult update_gyro(double z, double r, double gate_chi2, bool force);
 

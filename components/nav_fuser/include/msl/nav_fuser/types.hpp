@@ -70,6 +70,7 @@ struct NavDiagnostics {
   std::uint64_t wheel_forced = 0;  ///< wheel samples fused ungated after too many rejections
   std::uint64_t gyro_forced = 0;
   std::uint64_t joint_gaps = 0;        ///< joint intervals longer than wheels.max_gap_s (re-anchored)
+  std::uint64_t wheel_at_rest = 0;     ///< heading holds fused while standing still (wheels.rest_window_s)
   std::uint64_t buffer_overflows = 0;  ///< samples fused early because the buffer was full
   std::uint64_t timeline_resets = 0;   ///< new timelines after repeated time jumps
   double last_wheel_nis = 0.0;         ///< last wheel normalised innovation squared (2 dof)
