@@ -114,6 +114,29 @@ dds::DomainParticipantQos participant_qos(const NodeOptions& o, const std::strin
   return qos;
 }
 
+dds::DomainParticipant* create_domain_participant(const NodeOptions& o, const std::string& name,
+                                                  int recreation, dds::DomainParticipantListener* listener,
+                                                  const dds::StatusMask& mask) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos qos = participant_qos(o, name);
+  // Every process numbers its participants from 0 and takes the first ports no live process holds; after a
+  // kill -9 those are the dead participant's, and the other processes go on writing into the shared-memory
+  // port they had opened for it, which nobody reads any more (eProsima/Fast-DDS#5469): a respawned process
+  // saw no data, or was seen by nobody. Ids from 30 up (a deployment has fewer participants on a host) give
+  // it ports nobody had. Another participant of this process may hold an id already: try the next.
+  constexpr int kFreshIdBase = 30, kFreshIds = 30;  // id <= 59 keeps domain 232's ports under 65536
+  const bool fresh = recreation > 0 || std::getenv("MSL_RESPAWN") != nullptr;
+  const int first = static_cast<int>((getpid() + 7 * recreation) % kFreshIds);
+  for (int attempt = 0; attempt < (fresh ? kFreshIds : 1); ++attempt) {
+    if (fresh) qos.wire_protocol().participant_id = kFreshIdBase + (first + attempt) % kFreshIds;
+    if (auto* participant = factory->create_participant(o.domain_id, qos, listener, mask)) return participant;
+    if (o.resolved_security && o.resolved_security->files) break;  // a security refusal: no id will help
+  }
+  const auto& sec = o.resolved_security;
+  throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(o.domain_id) +
+                           (sec && sec->files ? " with DDS Security (enclave " + sec->files->dir + ")" : ""));
+}
+
 struct Node::DiagnosticsWriter {
   std::shared_ptr<Publisher<diagnostic_msgs::msg::DiagnosticArrayPubSubType>> publisher;
   std::string hardware_id;
@@ -248,17 +271,9 @@ Node::~Node() {
 }
 
 void Node::create_participant() {
-  auto* factory = dds::DomainParticipantFactory::get_instance();
   // No status in the mask: readers are served through the WaitSet, never through this listener.
-  participant_ = factory->create_participant(
-      options_.domain_id, participant_qos(options_, qualified_name(options_.ns, options_.name)), peers_.get(),
-      dds::StatusMask::none());
-  if (!participant_) {
-    const auto& sec = options_.resolved_security;
-    throw std::runtime_error(
-        "cannot create a DDS participant on domain " + std::to_string(options_.domain_id) +
-        (sec && sec->files ? " with DDS Security (enclave " + sec->files->dir + ")" : ""));
-  }
+  participant_ = create_domain_participant(options_, qualified_name(options_.ns, options_.name), recreations_,
+                                           peers_.get(), dds::StatusMask::none());
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create DDS publisher/subscriber");

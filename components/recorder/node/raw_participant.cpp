@@ -23,13 +23,8 @@ RawParticipant::RawParticipant(const runtime::NodeOptions& options, const std::s
 RawParticipant::~RawParticipant() { delete_participant(false); }
 
 void RawParticipant::create_participant() {
-  auto* factory = dds::DomainParticipantFactory::get_instance();
-  dds::StatusMask mask = dds::StatusMask::none();
   participant_ =
-      factory->create_participant(options_.domain_id, runtime::participant_qos(options_, name_), this, mask);
-  if (!participant_)
-    throw std::runtime_error("cannot create a DDS participant on domain " +
-                             std::to_string(options_.domain_id));
+      runtime::create_domain_participant(options_, name_, recreations_, this, dds::StatusMask::none());
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create DDS publisher/subscriber");

@@ -71,6 +71,14 @@ void resolve_security(NodeOptions* options);
 /// raw participant of their own (the recorder).
 eprosima::fastdds::dds::DomainParticipantQos participant_qos(const NodeOptions& options,
                                                              const std::string& name);
+/// Creates a participant with participant_qos(options, name). `recreation` counts the earlier participants of
+/// this node: a re-created participant, or the first one in a process msl-launch respawned (MSL_RESPAWN),
+/// takes a participant id from 30 up, so that its ports are not those of a participant killed before it (see
+/// node.cpp). Throws std::runtime_error naming the domain if no participant can be created.
+eprosima::fastdds::dds::DomainParticipant* create_domain_participant(
+    const NodeOptions& options, const std::string& name, int recreation,
+    eprosima::fastdds::dds::DomainParticipantListener* listener,
+    const eprosima::fastdds::dds::StatusMask& mask);
 /// Our QoS in Fast DDS terms, plus the memory policy and data-sharing choice every endpoint uses.
 void apply_qos(const Qos& qos, eprosima::fastdds::dds::DataWriterQos* out);
 void apply_qos(const Qos& qos, eprosima::fastdds::dds::DataReaderQos* out);
