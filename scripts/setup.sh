@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages that are missing (apt-get update only when something is), then configures and
 # builds one tree. Idempotent: a second run installs nothing and rebuilds nothing that did not change.
 #   scripts/setup.sh release   -> build/release (optimised; what deployments run)
-#   scripts/setup.sh test      -> build/test    (AddressSanitizer + UndefinedBehaviorSanitizer; what tests run)
+#   scripts/setup.sh test      -> build/test    (clang, AddressSanitizer + UndefinedBehaviorSanitizer and the
+#                                                libFuzzer targets; what tests run)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 flavour=${1:-release}
@@ -39,19 +40,26 @@ fi
 # ccache: paths relative to the checkout, so another clone (CI) reuses what this one compiled.
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=true
 
-target=()
 case "$flavour" in
   release) dir=build/release; flags=(-DCMAKE_BUILD_TYPE=Release -DMSL_SANITIZE=OFF) ;;
-  test) dir=build/test; flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMSL_SANITIZE=ON) ;;
-  # libFuzzer targets only (clang, ASan + UBSan): tests/fuzz.
-  fuzz) dir=build/fuzz; target=(--target fuzzers)
+  # clang at -O1 -g1: a third of gcc's -O2 -g compile time under the sanitizers (Ceres' templates), and one tree
+  # holds both the unit tests and the fuzz targets.
+  test) dir=build/test
     flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMSL_SANITIZE=ON -DMSL_FUZZ=ON -DCMAKE_C_COMPILER=clang
-           -DCMAKE_CXX_COMPILER=clang++) ;;
-  *) echo "setup: unknown flavour '$flavour' (release | test | fuzz)" >&2; exit 2 ;;
+           -DCMAKE_CXX_COMPILER=clang++ "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
+           "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG") ;;
+  *) echo "setup: unknown flavour '$flavour' (release | test)" >&2; exit 2 ;;
 esac
+# A tree configured with other flags (an older checkout's) is configured afresh: CMake keeps a cached compiler.
+stamp="$dir/.msl-setup-flags"
+if [ -f "$dir/build.ninja" ] && [ "$(cat "$stamp" 2>/dev/null)" != "${flags[*]}" ]; then
+  echo "setup: $dir was configured with other flags; configuring it afresh" >&2
+  rm -rf "$dir"
+fi
 if [ ! -f "$dir/build.ninja" ]; then
   cmake -S . -B "$dir" -G Ninja "${flags[@]}" >/dev/null
+  echo "${flags[*]}" >"$stamp"
 fi
 # Progress and compiler messages on stderr; stdout carries only the build folder, for the calling script.
-cmake --build "$dir" -j"$(nproc)" "${target[@]}" >&2
+cmake --build "$dir" -j"$(nproc)" >&2
 echo "$dir"

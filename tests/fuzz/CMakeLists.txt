@@ -1,7 +1,7 @@
 # One libFuzzer target per parser that takes outside input. With MSL_FUZZ (clang, ASan + UBSan) each runs for a
 # bounded time (label fuzz, FUZZ_SECONDS each, 20 by default) from its seed corpus (corpus/<target>, never
-# written: new inputs go to the build tree) and prints -print_final_stats. Every other build replays the seeds
-# and the crashes found (regressions/<target>) through replay_main.cpp, so a fixed crash stays fixed.
+# written: new inputs go to the build tree) and prints -print_final_stats. Every build replays the seeds and the
+# crashes found (regressions/<target>) through replay_main.cpp, so a fixed crash stays fixed.
 set(fuzz_here ${CMAKE_CURRENT_SOURCE_DIR})
 set(FUZZ_SECONDS 20 CACHE STRING "how long each fuzz test runs [s]")
 # A fixed seed: .ci/run replays the same search every time (a regression check, not a lottery); explore with
@@ -36,6 +36,14 @@ set(all_fuzzers)
 foreach(entry ${fuzz_targets})
   string(REPLACE ":" ";" libs ${entry})
   list(POP_FRONT libs name)
+  # Every build replays the seeds and the regressions; the sanitizer build also fuzzes from them.
+  add_executable(replay_${name} fuzz_${name}.cpp replay_main.cpp)
+  target_link_libraries(replay_${name} PRIVATE ${libs})
+  set(inputs ${fuzz_here}/corpus/${name})
+  if(EXISTS ${fuzz_here}/regressions/${name})
+    list(APPEND inputs ${fuzz_here}/regressions/${name})
+  endif()
+  add_test(NAME fuzz_replay.${name} COMMAND replay_${name} ${inputs})
   if(MSL_FUZZ)
     add_executable(fuzz_${name} fuzz_${name}.cpp)
     target_link_libraries(fuzz_${name} PRIVATE ${libs})
@@ -47,14 +55,6 @@ foreach(entry ${fuzz_targets})
                      ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name} ${fuzz_here}/corpus/${name})
     set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 600 FIXTURES_REQUIRED fuzz_folders)
     list(APPEND all_fuzzers fuzz_${name})
-  else()
-    add_executable(replay_${name} fuzz_${name}.cpp replay_main.cpp)
-    target_link_libraries(replay_${name} PRIVATE ${libs})
-    set(inputs ${fuzz_here}/corpus/${name})
-    if(EXISTS ${fuzz_here}/regressions/${name})
-      list(APPEND inputs ${fuzz_here}/regressions/${name})
-    endif()
-    add_test(NAME fuzz_replay.${name} COMMAND replay_${name} ${inputs})
   endif()
 endforeach()
 if(MSL_FUZZ)
