@@ -22,10 +22,12 @@ namespace msl::recorder {
 /// Parameters of msl_recorder (config/recorder.yaml).
 struct RecorderParams {
   std::string output = "/tmp/msl/recordings/recording.mcap";  ///< first file; later ones get _1, _2, ...
-  std::vector<std::string> topics;            ///< ROS names to record; empty = every discovered rt/ topic
-  std::vector<std::string> exclude;           ///< ROS names never recorded
-  std::uint64_t split_max_bytes = 0;          ///< start a new file at this size [bytes]; 0 = never
-  double split_max_duration_s = 0.0;          ///< start a new file after this much time [s]; 0 = never
+  std::vector<std::string> topics;    ///< ROS names to record; empty = every discovered rt/ topic
+  std::vector<std::string> exclude;   ///< ROS names never recorded
+  std::uint64_t split_max_bytes = 0;  ///< start a new file at this size [bytes]; 0 = never
+  double split_max_duration_s =
+      300.0;  ///< start a new file after this much time [s]; 0 = never. A file keeps
+              ///< its chunk index in memory until closed: 5 min bounds it (0.3 MB)
   std::uint64_t chunk_size_bytes = 4u << 20;  ///< MCAP chunk size [bytes]
   std::string compression = "none";           ///< chunk compression: none (rosbag2's default), zstd, lz4
   double flush_period_s = 0.5;  ///< write the pending chunk at least this often [s] (bounds a SIGKILL's loss)
