@@ -20,11 +20,14 @@ int first_detection_frame(const std::vector<std::pair<TimeNs, bool>>& frames, co
 void FlightEvaluator::add_truth(const TruthSample& s, int ball) {
   if (ball < 0) return;
   if (balls_.size() <= static_cast<std::size_t>(ball)) balls_.resize(static_cast<std::size_t>(ball) + 1);
-  std::vector<TruthSample>& truth = balls_[static_cast<std::size_t>(ball)].truth;
-  std::vector<Flight>& flights = balls_[static_cast<std::size_t>(ball)].flights;
+  Ball& b = balls_[static_cast<std::size_t>(ball)];
+  std::deque<TruthSample>& truth = b.truth;
+  std::vector<Flight>& flights = b.flights;
   if (!truth.empty() && s.stamp <= truth.back().stamp) return;
   const bool was_flying = !truth.empty() && truth.back().in_flight;
+  if (!b.first_stamp) b.first_stamp = s.stamp;
   truth.push_back(s);
+  while (truth.size() > 2 && truth.front().stamp < s.stamp - kTruthKept) truth.pop_front();
   if (s.in_flight && !was_flying) {
     Flight f;
     f.result.ball = ball;
@@ -74,7 +77,7 @@ void FlightEvaluator::add_truth(const TruthSample& s, int ball) {
 
 std::optional<TruthSample> FlightEvaluator::truth_at(TimeNs t, int ball) const {
   if (ball < 0 || static_cast<std::size_t>(ball) >= balls_.size()) return std::nullopt;
-  const std::vector<TruthSample>& truth = balls_[static_cast<std::size_t>(ball)].truth;
+  const std::deque<TruthSample>& truth = balls_[static_cast<std::size_t>(ball)].truth;
   auto it = std::lower_bound(truth.begin(), truth.end(), t,
                              [](const TruthSample& s, TimeNs v) { return s.stamp < v; });
   if (it == truth.end() || it == truth.begin()) return std::nullopt;
@@ -165,8 +168,7 @@ std::string FlightEvaluator::report(bool include_open) const {
   TimeNs t0 = 0;
   bool have_t0 = false;
   for (const Ball& b : balls_)
-    if (!b.truth.empty() && (!have_t0 || b.truth.front().stamp < t0))
-      t0 = b.truth.front().stamp, have_t0 = true;
+    if (b.first_stamp && (!have_t0 || *b.first_stamp < t0)) t0 = *b.first_stamp, have_t0 = true;
   for (const Flight* fp : flights_in_kick_order()) {
     const Flight& f = *fp;
     if (f.open && !include_open) continue;

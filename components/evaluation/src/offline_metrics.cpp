@@ -180,8 +180,9 @@ Metrics compute_metrics(const RunResult& run, double match_radius_m) {
     m.flights.push_back(fm);
   }
   for (auto& [id, ts] : tracks) {
+    const auto track_id = id;  // a lambda cannot capture a structured binding before C++20 (clang)
     const bool followed_flight = std::any_of(m.flights.begin(), m.flights.end(), [&](const FlightMetrics& f) {
-      return f.result.track_id && *f.result.track_id == id;
+      return f.result.track_id && *f.result.track_id == track_id;
     });
     ts.ball = followed_flight || (m.has_truth && 2 * ts.near_ball > ts.confirmed_updates);
     if (m.has_truth && !ts.ball) m.false_tracks.push_back(id);

@@ -161,6 +161,26 @@ TEST(FlightEvaluator, ErrorsByFrameAndConfirmStamp) {
   EXPECT_NEAR((r.true_landing - true_landing()).norm(), 0.0, 0.05);
 }
 
+// GIVEN an hour of 50 Hz truth of a ball at rest (a looping deployment)
+// THEN the evaluator keeps only the last minute of it (its memory stays flat), still interpolates there, and
+// the table's clock still starts at the first sample.
+TEST(FlightEvaluator, KeepsTheLastMinuteOfTruth) {
+  FlightEvaluator ev(1.0, kR);
+  const TimeNs t0 = 1'000 * kNsPerSecond, step = 20'000'000;
+  const int samples = 3600 * 50;
+  for (int k = 0; k < samples; ++k)
+    ev.add_truth({t0 + k * step, Eigen::Vector3d(1.0, 2.0, kR), Eigen::Vector3d::Zero(), false});
+  const TimeNs last = t0 + (samples - 1) * step;
+  EXPECT_FALSE(ev.truth_at(t0 + step / 2));
+  EXPECT_FALSE(ev.truth_at(last - 61 * kNsPerSecond));
+  const auto recent = ev.truth_at(last - 59 * kNsPerSecond + step / 2);
+  ASSERT_TRUE(recent);
+  EXPECT_NEAR(recent->position.x(), 1.0, 1e-12);
+  // A kick after the hour: its row's time counts from the first truth sample.
+  ev.add_truth({last + step, Eigen::Vector3d(1.0, 2.0, 0.3), Eigen::Vector3d(5.0, 0.0, 3.0), true});
+  EXPECT_NE(ev.report().find("3600.00"), std::string::npos) << ev.report();
+}
+
 TEST(FlightEvaluator, TwoBallsInFlightEachFollowedAndNotFalseForTheOther) {
   // GIVEN two balls kicked 0.3 s apart (the second 2 m to the side), a track on each from the 5th frame after
   // its kick, and a third confirmed track near neither ball.

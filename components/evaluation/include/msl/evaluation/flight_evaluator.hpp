@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
 #include <utility>
@@ -97,12 +98,14 @@ class FlightEvaluator {
   };
 
   struct Ball {
-    std::vector<TruthSample> truth;
+    std::deque<TruthSample> truth;  // the last kTruthKept of it: a looping deployment runs for hours
+    std::optional<TimeNs> first_stamp;
     std::vector<Flight> flights;
   };
   /// Every ball's flights in kick order (ties: lower ball first).
   std::vector<const Flight*> flights_in_kick_order() const;
 
+  static constexpr TimeNs kTruthKept = 60 * kNsPerSecond;  // tracks arrive within seconds of their truth
   double match_radius_m_;
   double ball_radius_m_;
   std::vector<Ball> balls_;
