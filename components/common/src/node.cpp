@@ -123,15 +123,24 @@ dds::DomainParticipant* create_domain_participant(const NodeOptions& o, const st
   // kill -9 those are the dead participant's, and the other processes go on writing into the shared-memory
   // port they had opened for it, which nobody reads any more (eProsima/Fast-DDS#5469): a respawned process
   // saw no data, or was seen by nobody. Ids from 30 up (a deployment has fewer participants on a host) give
-  // it ports nobody had. Another participant of this process may hold an id already: try the next.
-  constexpr int kFreshIdBase = 30, kFreshIds = 30;  // id <= 59 keeps domain 232's ports under 65536
-  const bool fresh = recreation > 0 || std::getenv("MSL_RESPAWN") != nullptr;
-  const int first = static_cast<int>((getpid() + 7 * recreation) % kFreshIds);
-  for (int attempt = 0; attempt < (fresh ? kFreshIds : 1); ++attempt) {
-    if (fresh) qos.wire_protocol().participant_id = kFreshIdBase + (first + attempt) % kFreshIds;
-    if (auto* participant = factory->create_participant(o.domain_id, qos, listener, mask)) return participant;
-    if (o.resolved_security && o.resolved_security->files) break;  // a security refusal: no id will help
+  // it ports nobody had. The id must be free in this process (the recorder has two participants): Fast DDS
+  // fails on a taken one, and deleting that half-made participant crashes in 2.9.
+  if (recreation > 0 || std::getenv("MSL_RESPAWN") != nullptr) {
+    constexpr int kFreshIdBase = 30, kFreshIds = 30;  // id <= 59 keeps domain 232's ports under 65536
+    std::set<int> taken;
+    for (const auto* other : factory->lookup_participants(static_cast<dds::DomainId_t>(o.domain_id))) {
+      const auto& prefix = other->guid().guidPrefix.value;  // bytes 8-11: the participant id
+      taken.insert(prefix[8] | prefix[9] << 8 | prefix[10] << 16 | prefix[11] << 24);
+    }
+    const int first = static_cast<int>((getpid() + 7 * recreation) % kFreshIds);
+    for (int k = 0; k < kFreshIds; ++k) {
+      const int id = kFreshIdBase + (first + k) % kFreshIds;
+      if (taken.count(id)) continue;
+      qos.wire_protocol().participant_id = id;
+      break;
+    }
   }
+  if (auto* participant = factory->create_participant(o.domain_id, qos, listener, mask)) return participant;
   const auto& sec = o.resolved_security;
   throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(o.domain_id) +
                            (sec && sec->files ? " with DDS Security (enclave " + sec->files->dir + ")" : ""));
