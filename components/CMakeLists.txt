@@ -8,7 +8,7 @@ if(MSL_WITH_DDS)
   add_subdirectory(common)
 endif()
 
-foreach(component geometry robot_description dataset trajectory_estimator scene ball_detector nav_fuser camera_driver robot_sim recorder evaluation)
+foreach(component geometry robot_description dataset trajectory_estimator team_estimator scene ball_detector nav_fuser camera_driver robot_sim recorder evaluation)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()

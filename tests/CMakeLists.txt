@@ -4,7 +4,7 @@ include(GoogleTest)
 # scripts/test.sh runs them against the optimised build; everything else runs under ASan/UBSan.
 
 # Every unit test folder builds one gtest executable; every benchmarks folder Google Benchmark executables.
-foreach(component security common geometry robot_description dataset trajectory_estimator scene ball_detector nav_fuser camera_driver robot_sim recorder evaluation launcher)
+foreach(component security common geometry robot_description dataset trajectory_estimator team_estimator scene ball_detector nav_fuser camera_driver robot_sim recorder evaluation launcher)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${component}/CMakeLists.txt)
     add_subdirectory(unit/${component})
   endif()

@@ -1,0 +1,3 @@
+add_executable(test_team_estimator test_team_fusion.cpp)
+target_link_libraries(test_team_estimator PRIVATE msl_team_estimator_core msl_te_scene_sim GTest::gtest_main)
+gtest_discover_tests(test_team_estimator DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
