@@ -42,12 +42,12 @@ export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=true
 
 case "$flavour" in
   release) dir=build/release; flags=(-DCMAKE_BUILD_TYPE=Release -DMSL_SANITIZE=OFF) ;;
-  # clang at -O1 -g1: a third of gcc's -O2 -g compile time under the sanitizers (Ceres' templates), and one tree
-  # holds both the unit tests and the fuzz targets.
+  # clang with -g1: a quarter of gcc -O2 -g's compile time under the sanitizers on the Ceres-heavy files (-O1
+  # compiles no faster and runs the tests at half speed); one tree holds the unit tests and the fuzz targets.
   test) dir=build/test
     flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMSL_SANITIZE=ON -DMSL_FUZZ=ON -DCMAKE_C_COMPILER=clang
-           -DCMAKE_CXX_COMPILER=clang++ "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
-           "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG") ;;
+           -DCMAKE_CXX_COMPILER=clang++ "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
+           "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG") ;;
   *) echo "setup: unknown flavour '$flavour' (release | test)" >&2; exit 2 ;;
 esac
 # A tree configured with other flags (an older checkout's) is configured afresh: CMake keeps a cached compiler.
