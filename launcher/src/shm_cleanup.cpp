@@ -13,15 +13,21 @@ namespace msl::launcher {
 
 namespace {
 
-// "fastrtps_" + 16 hex digits + "_el": a segment's lock file.
+// "fastrtps_" + 16 hex digits + "_el": a segment's lock file; "fastrtps_port" + digits + "_el": a port's.
 bool is_segment_lock(const std::string& name) {
   const std::string prefix = "fastrtps_", suffix = "_el";
-  if (name.size() != prefix.size() + 16 + suffix.size() || name.rfind(prefix, 0) != 0 ||
+  if (name.size() <= prefix.size() + suffix.size() || name.rfind(prefix, 0) != 0 ||
       name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
     return false;
-  return std::all_of(name.begin() + static_cast<std::ptrdiff_t>(prefix.size()),
-                     name.end() - static_cast<std::ptrdiff_t>(suffix.size()),
-                     [](unsigned char c) { return std::isdigit(c) || (c >= 'a' && c <= 'f'); });
+  const auto first = name.begin() + static_cast<std::ptrdiff_t>(prefix.size());
+  const auto last = name.end() - static_cast<std::ptrdiff_t>(suffix.size());
+  const std::string port = "port";
+  if (name.compare(prefix.size(), port.size(), port) == 0)
+    return last - first > static_cast<std::ptrdiff_t>(port.size()) &&
+           std::all_of(first + static_cast<std::ptrdiff_t>(port.size()), last,
+                       [](unsigned char c) { return std::isdigit(c); });
+  return last - first == 16 &&
+         std::all_of(first, last, [](unsigned char c) { return std::isdigit(c) || (c >= 'a' && c <= 'f'); });
 }
 
 // True when somebody holds the lock (the owner is alive); false when we could take it.

@@ -1,8 +1,9 @@
 // Fast DDS shared-memory segments a killed process leaves behind, found and removed the way `fastdds shm
 // clean` (Debian's fastdds-tools) does: a segment `fastrtps_<16 hex>` is in use while its owner holds an
 // flock on its `_el` file. Without this every kill -9 or crash of a node left its segments (16 MB each, our
-// node.shm_segment_bytes) in /dev/shm: 2.1 GB in 140 segments on this machine after the test suites. Port
-// files (`fastrtps_port<N>`, 52 KB, reused by the next participant on that port) are left as they are.
+// node.shm_segment_bytes) in /dev/shm: 2.1 GB in 140 segments on this machine after the test suites. A dead
+// participant's port (`fastrtps_port<N>`, 52 KB, its listener's lock free) goes too: a respawned process takes
+// fresh ports (runtime::create_domain_participant), so nobody would reuse it.
 #pragma once
 
 #include <chrono>
