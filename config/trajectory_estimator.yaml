@@ -87,3 +87,10 @@ pose_source: tf                  # tf (world -> base_link -> kicker -> camera) |
                                  # /robot/joint_states and the mount: paper eq. 1-2)
 robot: ""                        # robot description or dataset folder: mount, kicker joint, camera model before
                                  # camera_info, ball radius and mass (instead of camera_in_kicker etc.)
+
+# /ball/observations for a team estimator: each processed frame's candidates as world bearings and ranges, with
+# the camera's world pose and its covariance (self-localisation plus measurement.pose_*).
+observations:
+  publish: true
+  localisation_position_sigma_m: 0.05   # per axis [m]
+  localisation_heading_sigma_rad: 0.005 # about the vertical [rad]

@@ -22,6 +22,8 @@ find_package(sensor_msgs REQUIRED)
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/BallCandidate.msg"
   "msg/BallCandidateArray.msg"
+  "msg/BallObservation.msg"
+  "msg/BallObservationArray.msg"
   "msg/BallTrack.msg"
   "msg/BallTrackArray.msg"
   "msg/BallState.msg"

@@ -27,8 +27,10 @@ const std::vector<NodeEndpoints>& node_endpoints() {
       {"msl_nav_fuser", "nav_fuser", {kOdom.name, kTf.name}, {kJointStates.name, kImu.name}},
       {"msl_trajectory_estimator",
        "trajectory_estimator",
-       {kBallTracks.name, kBallMarkers.name},
+       {kBallTracks.name, kBallMarkers.name, kBallObservations.name},
        {kBallCandidates.name, kCameraInfo.name, kTf.name, kOdom.name, kJointStates.name}},
+      // Under namespace "" (the robots' topics are named with their namespaces: /robot1/ball/observations).
+      {"msl_team_estimator", "team_estimator", {kTeamBallTracks.name, kTeamBallMarkers.name}, {"*"}},
       {"msl_robot_sim", "robot_sim", {kJointStates.name, kImu.name, kBallTruth.name, kRobotTruth.name}, {}},
       {"msl_sim_report", "sim_report", {}, {kBallTruth.name, kBallCandidates.name, kBallTracks.name}},
       {"msl_recorder", "recorder", {}, {"*"}},

@@ -1,2 +1,2 @@
-add_executable(msl_trajectory_estimator main.cpp estimator_node.cpp estimator_params.cpp)
+add_executable(msl_trajectory_estimator main.cpp estimator_node.cpp estimator_params.cpp track_messages.cpp)
 target_link_libraries(msl_trajectory_estimator PRIVATE msl_trajectory_estimator_core msl_robot_description msl_runtime)

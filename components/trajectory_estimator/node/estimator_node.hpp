@@ -3,6 +3,7 @@
 #pragma once
 
 #include <msl_msgs/msg/BallCandidateArrayPubSubTypes.h>
+#include <msl_msgs/msg/BallObservationArrayPubSubTypes.h>
 #include <msl_msgs/msg/BallTrackArrayPubSubTypes.h>
 #include <visualization_msgs/msg/MarkerArrayPubSubTypes.h>
 
@@ -42,6 +43,7 @@ class EstimatorNode {
   void flush(bool force_old);
   void process(const PendingFrame& frame);
   void publish(const FrameOutput& out);
+  void publish_observations(const PendingFrame& frame);
   std::optional<geometry::Pose3> camera_in_world_from_tf() const;
   /// The kicker joint angle at `stamp` from /robot/joint_states (linear between samples, held 0.1 s past the
   /// newest); none before the first sample.
@@ -62,6 +64,7 @@ class EstimatorNode {
   FrameGapCounter gaps_;  // candidate frames that never reached us
   std::shared_ptr<runtime::Publisher<msl_msgs::msg::BallTrackArrayPubSubType>> tracks_pub_;
   std::shared_ptr<runtime::Publisher<visualization_msgs::msg::MarkerArrayPubSubType>> markers_pub_;
+  std::shared_ptr<runtime::Publisher<msl_msgs::msg::BallObservationArrayPubSubType>> observations_pub_;
 };
 
 }  // namespace msl::trajectory_estimator

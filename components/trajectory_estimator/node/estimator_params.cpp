@@ -4,7 +4,7 @@
 
 namespace msl::trajectory_estimator {
 
-void declare_estimator_params(params::ParameterSet& s, EstimatorParams* c, EstimatorNodeParams* n) {
+void declare_estimator_core_params(params::ParameterSet& s, EstimatorParams* c, EstimatorNodeParams* n) {
   s.declare("motion_model", &n->motion_model,
             "flight model: drag (quadratic drag, default) | ballistic (paper eq. 7, drag-free)")
       .choices({"ballistic", "drag"});
@@ -154,7 +154,10 @@ void declare_estimator_params(params::ParameterSet& s, EstimatorParams* c, Estim
   s.declare("tracker.goal_height_m", &t.goal_height_m, "goal mouth height [m]").range(0, 10);
   s.declare("tracker.max_prediction_horizon_s", &t.max_prediction_horizon_s, "prediction horizon [s]")
       .range(0.1, 60);
+}
 
+void declare_estimator_params(params::ParameterSet& s, EstimatorParams* c, EstimatorNodeParams* n) {
+  declare_estimator_core_params(s, c, n);
   s.declare("pose_source", &n->pose_source, "camera pose from tf (world->base_link->kicker->camera) or odom")
       .choices({"tf", "odom"});
   s.declare("world_frame", &n->world_frame, "world frame id of /tf and of the outputs");
@@ -181,6 +184,14 @@ void declare_estimator_params(params::ParameterSet& s, EstimatorParams* c, Estim
   s.declare("fallback_distortion", &n->fallback_distortion, "k1 k2 p1 p2 k3 with fallback_intrinsics")
       .size(5);
   s.declare("marker_points", &n->marker_points, "points per predicted-trajectory line strip").range(2, 1000);
+  s.declare("observations.publish", &n->publish_observations,
+            "publish /ball/observations (candidates with the camera's world pose, for the team estimator)");
+  s.declare("observations.localisation_position_sigma_m", &n->localisation_position_sigma_m,
+            "self-localisation sigma of the camera position, per axis [m]")
+      .range(0, 10);
+  s.declare("observations.localisation_heading_sigma_rad", &n->localisation_heading_sigma_rad,
+            "self-localisation sigma of the camera heading [rad]")
+      .range(0, 1);
 }
 
 void finish_estimator_params(EstimatorNodeParams* node, EstimatorParams* c) {

@@ -36,11 +36,21 @@ struct EstimatorNodeParams {
   std::vector<double> fallback_intrinsics{};
   std::vector<double> fallback_distortion{0.0, 0.0, 0.0, 0.0, 0.0};
   int marker_points = 30;  ///< points on each predicted-trajectory LINE_STRIP
+  /// /ball/observations (every processed frame's candidates with the camera's world pose, for a team
+  /// estimator). The pose covariance is the robot's self-localisation error (constant over a flight, a few cm
+  /// and a few tenths of a degree) plus the estimator's pose noise.
+  bool publish_observations = true;
+  double localisation_position_sigma_m = 0.05;    ///< per axis [m]
+  double localisation_heading_sigma_rad = 0.005;  ///< about the vertical; roll and pitch from the mount [rad]
   std::string motion_model = "drag";
   std::string distance_model = "exact_sphere";
   std::string ekf_variant = "initial_state";
 };
 
+/// Declares the keys of the estimation itself (measurement, physics, ml, ekf, tracker and the model choices,
+/// bound to `node`'s strings): what the team estimator shares with the robot's.
+void declare_estimator_core_params(params::ParameterSet& set, EstimatorParams* core,
+                                   EstimatorNodeParams* node);
 /// Declares every key; enum-valued keys are strings bound to `node`, applied by finish_estimator_params.
 void declare_estimator_params(params::ParameterSet& set, EstimatorParams* core, EstimatorNodeParams* node);
 /// Copies the string-valued choices into the core struct (after loading) and applies `robot` when given

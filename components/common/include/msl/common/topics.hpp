@@ -47,6 +47,10 @@ constexpr TopicSpec kTf{"/tf", qos::tf()};
 constexpr TopicSpec kBallCandidates{"/ball/candidates", qos::reliable(10)};
 constexpr TopicSpec kBallTracks{"/ball/tracks", qos::reliable(10)};
 constexpr TopicSpec kBallMarkers{"/ball/markers", qos::reliable(1)};
+// Best effort: a team estimator takes the next frame rather than a retransmission over the wifi.
+constexpr TopicSpec kBallObservations{"/ball/observations", qos::sensor_data(10)};
+constexpr TopicSpec kTeamBallTracks{"/team/ball/tracks", qos::reliable(10)};
+constexpr TopicSpec kTeamBallMarkers{"/team/ball/markers", qos::reliable(1)};
 constexpr TopicSpec kBallTruth{"/sim/ball_truth", qos::reliable(50)};
 constexpr TopicSpec kRobotTruth{"/sim/robot_truth", qos::reliable(50)};  // nav_msgs/Odometry, simulation only
 constexpr TopicSpec kDiagnostics{"/diagnostics", qos::reliable(10)};
