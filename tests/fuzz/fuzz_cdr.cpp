@@ -11,6 +11,7 @@
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <msl_msgs/msg/BallCandidateArrayPubSubTypes.h>
 #include <msl_msgs/msg/BallStatePubSubTypes.h>
+#include <msl_msgs/msg/BallObservationArrayPubSubTypes.h>
 #include <msl_msgs/msg/BallTrackArrayPubSubTypes.h>
 #include <nav_msgs/msg/OdometryPubSubTypes.h>
 #include <rmw_dds_common/msg/ParticipantEntitiesInfoPubSubTypes.h>
@@ -52,6 +53,7 @@ const Fn kTypes[] = {
     round_trip<visualization_msgs::msg::MarkerArrayPubSubType>,
     round_trip<diagnostic_msgs::msg::DiagnosticArrayPubSubType>,
     round_trip<rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType>,
+    round_trip<msl_msgs::msg::BallObservationArrayPubSubType>,  // last: the seeds' first bytes keep their types
 };
 
 }  // namespace

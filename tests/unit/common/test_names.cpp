@@ -17,6 +17,8 @@
 #include <geometry_msgs/msg/Vector3PubSubTypes.h>
 #include <gtest/gtest.h>
 #include <msl_msgs/msg/BallCandidateArrayPubSubTypes.h>
+#include <msl_msgs/msg/BallObservationArrayPubSubTypes.h>
+#include <msl_msgs/msg/BallObservationPubSubTypes.h>
 #include <msl_msgs/msg/BallCandidatePubSubTypes.h>
 #include <msl_msgs/msg/BallStatePubSubTypes.h>
 #include <msl_msgs/msg/BallTrackArrayPubSubTypes.h>
@@ -98,6 +100,8 @@ TEST(Names, EveryIdlTypeRegistersItsRos2Name) {
       registered<msl_msgs::msg::BallTrackPubSubType>("msl_msgs/msg/BallTrack"),
       registered<msl_msgs::msg::BallTrackArrayPubSubType>("msl_msgs/msg/BallTrackArray"),
       registered<msl_msgs::msg::BallStatePubSubType>("msl_msgs/msg/BallState"),
+      registered<msl_msgs::msg::BallObservationPubSubType>("msl_msgs/msg/BallObservation"),
+      registered<msl_msgs::msg::BallObservationArrayPubSubType>("msl_msgs/msg/BallObservationArray"),
       registered<rmw_dds_common::msg::GidPubSubType>("rmw_dds_common/msg/Gid"),
       registered<rmw_dds_common::msg::NodeEntitiesInfoPubSubType>("rmw_dds_common/msg/NodeEntitiesInfo"),
       registered<rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType>(
