@@ -27,14 +27,6 @@ geometry::Pose3 from_msg(const geometry_msgs::msg::Quaternion& q, double x, doub
                          Eigen::Vector3d(x, y, z));
 }
 
-geometry_msgs::msg::Point point(double x, double y, double z) {
-  geometry_msgs::msg::Point p;
-  p.x(x);
-  p.y(y);
-  p.z(z);
-  return p;
-}
-
 }  // namespace
 
 EstimatorNode::EstimatorNode(runtime::Node& node, const EstimatorParams& core,

@@ -6,7 +6,6 @@
 #include "msl/common/ros_time.hpp"
 
 namespace msl::trajectory_estimator {
-namespace {
 
 geometry_msgs::msg::Point point(double x, double y, double z) {
   geometry_msgs::msg::Point p;
@@ -15,6 +14,8 @@ geometry_msgs::msg::Point point(double x, double y, double z) {
   p.z(z);
   return p;
 }
+
+namespace {
 
 std::uint8_t phase_code(TrackPhase phase) {
   switch (phase) {

@@ -12,6 +12,7 @@
 
 namespace msl::trajectory_estimator {
 
+geometry_msgs::msg::Point point(double x, double y, double z);
 msl_msgs::msg::BallTrack to_msg(const TrackOutput& track);
 /// Both messages of one processed frame (stamped with its image stamp, frame world_frame); markers start
 /// with a DELETEALL.
