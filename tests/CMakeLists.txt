@@ -8,7 +8,8 @@ foreach(component security common geometry robot_description dataset trajectory_
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${component}/CMakeLists.txt)
     add_subdirectory(unit/${component})
   endif()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/${component}/CMakeLists.txt)
+  # Benchmarks measure the optimised build; the sanitizer tree skips them (they run no test there).
+  if(NOT MSL_SANITIZE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/${component}/CMakeLists.txt)
     add_subdirectory(benchmarks/${component})
   endif()
 endforeach()
