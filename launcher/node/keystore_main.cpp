@@ -93,14 +93,13 @@ int main(int argc, char** argv) {
     }
     if (command == "enclaves" && args.size() >= 3) {
       std::vector<std::pair<std::string, std::string>> overrides;
-      for (std::size_t i = 3; i < args.size(); ++i) {
+      for (std::size_t i = 3; i < args.size(); i += 2) {  // --set key=value pairs
         const auto eq = i + 1 < args.size() ? args[i + 1].find('=') : std::string::npos;
         if (args[i] != "--set" || eq == std::string::npos) {
           std::cerr << "msl-keystore: expected --set key=value, got '" << args[i] << "'\n" << kUsage;
           return 2;
         }
         overrides.emplace_back(args[i + 1].substr(0, eq), args[i + 1].substr(eq + 1));
-        ++i;
       }
       return enclaves_of_deployment(args[1], args[2], overrides);
     }

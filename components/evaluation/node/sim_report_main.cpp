@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   params.declare("scenario_path", &scenario_path,
                  "scenario YAML for judging /ball/candidates (empty: detections not judged)");
   params.declare("time_zero_ns", &time_zero_ns, "scenario time zero on the stamp clock [ns], as robot_sim")
-      .range(0, INT64_MAX);
+      .range(0, 9.2e18);  // INT64_MAX is not a double
   params.declare("time_zero_delay_s", &time_zero_delay_s, "added to time_zero_ns [s]").range(0, 3600);
   msl::runtime::NodeOptions options;
   std::unique_ptr<msl::scene::SceneSimulator> scene;
