@@ -93,14 +93,11 @@ void TeamNode::on_observations(const std::string& robot, const msl_msgs::msg::Ba
   TeamFrame f;
   f.robot = robot;
   f.stamp = runtime::from_ros_time(msg.header().stamp());
-  f.T_world_camera = geometry::Pose3(
-      Eigen::Quaterniond(p.orientation().w(), p.orientation().x(), p.orientation().y(), p.orientation().z()),
-      Eigen::Vector3d(p.position().x(), p.position().y(), p.position().z()));
+  f.T_world_camera = te::from_msg(p.orientation(), p.position().x(), p.position().y(), p.position().z());
   if (!f.T_world_camera.is_valid()) {
     node_.diagnostics().increment("frames_rejected_bad_pose");
     return;
   }
-  f.T_world_camera.rotation.normalize();
   f.camera = camera->second;
   for (const auto& o : msg.observations())  // non-finite values: the core counts and drops them
     f.candidates.push_back(

@@ -22,11 +22,6 @@ geometry::Pose3 from_rpy(const std::vector<double>& v) {
   return geometry::Pose3(q, Eigen::Vector3d(v[0], v[1], v[2]));
 }
 
-geometry::Pose3 from_msg(const geometry_msgs::msg::Quaternion& q, double x, double y, double z) {
-  return geometry::Pose3(Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized(),
-                         Eigen::Vector3d(x, y, z));
-}
-
 }  // namespace
 
 EstimatorNode::EstimatorNode(runtime::Node& node, const EstimatorParams& core,

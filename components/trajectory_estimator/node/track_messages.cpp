@@ -7,6 +7,11 @@
 
 namespace msl::trajectory_estimator {
 
+geometry::Pose3 from_msg(const geometry_msgs::msg::Quaternion& q, double x, double y, double z) {
+  return geometry::Pose3(Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized(),
+                         Eigen::Vector3d(x, y, z));
+}
+
 geometry_msgs::msg::Point point(double x, double y, double z) {
   geometry_msgs::msg::Point p;
   p.x(x);

@@ -7,11 +7,14 @@
 
 #include <string>
 
+#include "msl/geometry/pose.hpp"
 #include "msl/trajectory_estimator/motion_model.hpp"
 #include "msl/trajectory_estimator/track_manager.hpp"
 
 namespace msl::trajectory_estimator {
 
+/// A pose from a message's rotation (normalised) and translation; shared with the team estimator.
+geometry::Pose3 from_msg(const geometry_msgs::msg::Quaternion& q, double x, double y, double z);
 geometry_msgs::msg::Point point(double x, double y, double z);
 msl_msgs::msg::BallTrack to_msg(const TrackOutput& track);
 /// Both messages of one processed frame (stamped with its image stamp, frame world_frame); markers start
