@@ -20,7 +20,7 @@ expected=(
   "nav_fuser r:rt/robot3/robot/imu r:rt/robot3/robot/joint_states w:rt/robot3/odom w:rt/robot3/tf
    w:rt/robot3/diagnostics"
   "trajectory_estimator r:rt/robot3/ball/candidates r:rt/robot3/camera/camera_info r:rt/robot3/tf
-   w:rt/robot3/ball/tracks w:rt/robot3/ball/markers w:rt/robot3/diagnostics"
+   w:rt/robot3/ball/tracks w:rt/robot3/ball/markers w:rt/robot3/ball/observations w:rt/robot3/diagnostics"
   "robot_sim w:rt/robot3/robot/imu w:rt/robot3/robot/joint_states w:rt/robot3/sim/ball_truth
    w:rt/robot3/sim/robot_truth w:rt/robot3/diagnostics"
   "sim_report r:rt/robot3/ball/tracks r:rt/robot3/ball/candidates r:rt/robot3/sim/ball_truth
