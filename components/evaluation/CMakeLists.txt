@@ -5,11 +5,15 @@ target_link_libraries(msl_evaluation PUBLIC msl_common_core Eigen3::Eigen)
 
 # Offline evaluation (DDS-free): the cores run on a dataset folder, metrics, tracks.csv, metrics.json and the
 # self-contained report.html.
-add_library(msl_offline_eval STATIC src/offline_run.cpp src/offline_metrics.cpp src/html_report.cpp
-  src/landing_crlb.cpp)
+# The Cramer-Rao bound of the landing point (a robot, or a team), on its own for the team's unit tests.
+add_library(msl_landing_bound STATIC src/landing_crlb.cpp)
+target_include_directories(msl_landing_bound PUBLIC include)
+target_link_libraries(msl_landing_bound PUBLIC msl_trajectory_estimator_core msl_geometry)
+
+add_library(msl_offline_eval STATIC src/offline_run.cpp src/offline_metrics.cpp src/html_report.cpp)
 target_include_directories(msl_offline_eval PUBLIC include)
 target_link_libraries(msl_offline_eval
-  PUBLIC msl_evaluation msl_ball_detector_core msl_camera_driver_core msl_nav_fuser_core
+  PUBLIC msl_evaluation msl_landing_bound msl_ball_detector_core msl_camera_driver_core msl_nav_fuser_core
          msl_trajectory_estimator_core msl_geometry
   PRIVATE msl_robot_sim_core msl_dataset msl_robot_description)
 target_compile_features(msl_offline_eval PUBLIC cxx_std_17)

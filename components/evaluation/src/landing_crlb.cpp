@@ -1,5 +1,6 @@
 #include "msl/evaluation/landing_crlb.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Cholesky>
@@ -30,19 +31,33 @@ std::optional<LandingCrlb> landing_crlb(const std::vector<CrlbFrame>& frames,
                                         const te::Vector6d& state_at_first,
                                         const geometry::PinholeCamera& camera,
                                         const te::EstimatorParams& params, double centre_sigma_px,
-                                        double radius_sigma_px) {
+                                        double radius_sigma_px,
+                                        const std::vector<Eigen::Matrix3d>& robot_pose_covariance) {
   if (frames.size() < 3) return std::nullopt;
   const te::MotionModel model(params.motion_model, params.physics);
   const bool with_cd = model.estimates_drag();
   const int np = with_cd ? 7 : 6;
+  // Pose errors: 3 unknowns per robot that has them, after the state's.
+  std::vector<int> bias_column(robot_pose_covariance.size(), -1);
+  int n_all = np;
+  for (std::size_t r = 0; r < robot_pose_covariance.size(); ++r) {
+    if (robot_pose_covariance[r].allFinite() && robot_pose_covariance[r].trace() > 0.0) {
+      bias_column[r] = n_all;
+      n_all += 3;
+    }
+  }
   te::Vector7d x0;
   x0 << state_at_first,
       (params.motion_model == te::MotionModelType::kDrag ? params.physics.drag_coefficient : 0.0);
   const TimeNs t0 = frames.front().stamp;
-  Eigen::MatrixXd information = Eigen::MatrixXd::Zero(np, np);
-  // Cd unknown: what the estimator knows of it beforehand is its prior.
+  Eigen::MatrixXd information = Eigen::MatrixXd::Zero(n_all, n_all);
+  // Cd unknown: what the estimator knows of it beforehand is its prior; so are the pose errors.
   if (with_cd)
     information(6, 6) = 1.0 / (params.physics.drag_coefficient_sigma * params.physics.drag_coefficient_sigma);
+  for (std::size_t r = 0; r < bias_column.size(); ++r) {
+    if (bias_column[r] >= 0)
+      information.block<3, 3>(bias_column[r], bias_column[r]) = robot_pose_covariance[r].inverse();
+  }
   LandingCrlb out;
   for (const CrlbFrame& f : frames) {
     te::BallCandidate c;
@@ -59,7 +74,12 @@ std::optional<LandingCrlb> landing_crlb(const std::vector<CrlbFrame>& frames,
     // The bound is about the true trajectory: linearise at the true position, not at the noisy measurement.
     const Eigen::Matrix<double, 3, 7> h =
         te::measurement_jacobian(x.head<3>(), r.measurement->camera_position) * phi.topRows<3>();
-    const Eigen::MatrixXd hn = h.leftCols(np);
+    Eigen::MatrixXd hn = Eigen::MatrixXd::Zero(3, n_all);
+    hn.leftCols(np) = h.leftCols(np);
+    const std::size_t robot = static_cast<std::size_t>(std::max(0, f.robot));
+    if (robot < bias_column.size() && bias_column[robot] >= 0)
+      hn.middleCols<3>(bias_column[robot]) =
+          te::pose_bias_jacobian(x.head<3>(), r.measurement->camera_position);
     information += hn.transpose() * r.measurement->covariance.ldlt().solve(hn);
     ++out.measurements;
   }
@@ -67,7 +87,7 @@ std::optional<LandingCrlb> landing_crlb(const std::vector<CrlbFrame>& frames,
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(information);
   if (eig.info() != Eigen::Success || !(eig.eigenvalues().minCoeff() > 1e-12 * eig.eigenvalues().maxCoeff()))
     return std::nullopt;
-  const Eigen::MatrixXd cov = information.inverse();
+  const Eigen::MatrixXd cov = information.inverse().topLeftCorner(np, np);
   out.state_covariance = cov.topLeftCorner<6, 6>();
   out.drag_coefficient_sigma = with_cd ? std::sqrt(cov(6, 6)) : 0.0;
   const auto landing = landing_of(model, x0);

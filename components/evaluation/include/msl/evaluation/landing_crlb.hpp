@@ -21,6 +21,7 @@ struct CrlbFrame {
   TimeNs stamp = 0;
   geometry::Pose3 camera_pose;  ///< T_world_camera
   double u_px = 0.0, v_px = 0.0, radius_px = 0.0;
+  int robot = 0;  ///< whose camera, for a team (index into robot_pose_covariance)
 };
 
 struct LandingCrlb {
@@ -38,10 +39,14 @@ struct LandingCrlb {
 /// (drag_coefficient_sigma) is the only information beyond the frames, as in the estimator; the landing
 /// covariance then carries Cd's uncertainty. None if the information matrix is singular or the model
 /// predicts no floor contact.
+/// A team: frames of several robots (one camera model), each robot's world pose off by an error constant
+/// over the flight with covariance robot_pose_covariance[robot] over [x, y, yaw] (pose_bias.hpp; missing or
+/// zero: none). Those errors are unknowns with that prior, so the bound is the state's marginal over them.
 std::optional<LandingCrlb> landing_crlb(const std::vector<CrlbFrame>& frames,
                                         const trajectory_estimator::Vector6d& state_at_first,
                                         const geometry::PinholeCamera& camera,
                                         const trajectory_estimator::EstimatorParams& params,
-                                        double centre_sigma_px, double radius_sigma_px);
+                                        double centre_sigma_px, double radius_sigma_px,
+                                        const std::vector<Eigen::Matrix3d>& robot_pose_covariance = {});
 
 }  // namespace msl::evaluation
