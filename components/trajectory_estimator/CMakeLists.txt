@@ -7,6 +7,7 @@ add_library(msl_trajectory_estimator_core STATIC
   src/measurement.cpp
   src/ml_estimator.cpp
   src/motion_model.cpp
+  src/pose_bias.cpp
   src/predictions.cpp
   src/rejection.cpp
   src/track_manager.cpp)

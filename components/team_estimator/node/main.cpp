@@ -7,7 +7,7 @@
 
 int main(int argc, char** argv) {
   msl::runtime::SignalWatcher signals;
-  msl::trajectory_estimator::EstimatorParams core;
+  msl::trajectory_estimator::EstimatorParams core = msl::team_estimator::team_estimator_params();
   msl::trajectory_estimator::EstimatorNodeParams estimator;
   msl::team_estimator::TeamNodeParams team;
   msl::params::ParameterSet params("team_estimator");

@@ -99,6 +99,15 @@ void TeamNode::on_observations(const std::string& robot, const msl_msgs::msg::Ba
     return;
   }
   f.camera = camera->second;
+  // [x, y, yaw] of the row-major 6x6 (x, y, z, rot x, rot y, rot z): the robot's self-localisation.
+  const auto& cov = msg.camera_pose().covariance();
+  const int axes[3] = {0, 1, 5};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) f.pose_covariance(i, j) = cov[6 * axes[i] + axes[j]];
+  if (!f.pose_covariance.allFinite() || (f.pose_covariance.diagonal().array() < 0.0).any()) {
+    node_.diagnostics().increment("frames_pose_covariance_ignored");
+    f.pose_covariance.setZero();
+  }
   for (const auto& o : msg.observations())  // non-finite values: the core counts and drops them
     f.candidates.push_back(
         te::BallCandidate{o.u(), o.v(), o.radius(), o.centre_sigma(), o.radius_sigma(), o.score()});

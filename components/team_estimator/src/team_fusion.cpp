@@ -6,9 +6,18 @@ namespace msl::team_estimator {
 
 namespace te = trajectory_estimator;
 
+te::EstimatorParams team_estimator_params() {
+  te::EstimatorParams p;
+  p.ml.ekf_handoff_measurements = 20;
+  return p;
+}
+
 TeamFusion::TeamFusion(TeamParams params, std::uint32_t first_track_id)
     : params_(std::move(params)), manager_(params_.estimator, first_track_id) {
-  for (const RobotParams& r : params_.robots) robots_[r.name] = Robot{r, RobotStatus{r.name}};
+  for (std::size_t i = 0; i < params_.robots.size(); ++i) {
+    const RobotParams& r = params_.robots[i];
+    robots_[r.name] = Robot{r, RobotStatus{r.name}, static_cast<int>(i)};
+  }
 }
 
 bool TeamFusion::add(TeamFrame frame, TimeNs now) {
@@ -50,9 +59,11 @@ std::vector<te::FrameOutput> TeamFusion::process(TimeNs now, bool flush) {
     released_ = stamp;
     const TeamFrame& f = node.mapped();
     ++counters_.frames_released;
-    ++robots_.at(f.robot).status.frames;
-    out.push_back(
-        manager_.process_frame(stamp, f.T_world_camera, f.camera, f.candidates, f.camera_yaw_rate_radps));
+    Robot& robot = robots_.at(f.robot);
+    ++robot.status.frames;
+    const trajectory_estimator::PoseBias bias{robot.index, f.pose_covariance};
+    out.push_back(manager_.process_frame(stamp, f.T_world_camera, f.camera, f.candidates,
+                                         f.camera_yaw_rate_radps, bias));
   }
   return out;
 }

@@ -28,13 +28,22 @@ void TrajectoryEkf::initialize(const StateEstimate& at_ref, TimeNs last_measurem
   initialize(f, last_measurement_stamp);
 }
 
-void TrajectoryEkf::initialize(const FlightEstimate& at_ref, TimeNs last_measurement_stamp) {
+void TrajectoryEkf::initialize(const FlightEstimate& at_ref, TimeNs last_measurement_stamp,
+                               const PoseBiasTerms& pose_bias) {
   initialized_ = true;
   FlightEstimate f = at_ref;
+  pose_bias_ = pose_bias;
+  if (!pose_bias_.empty()) {
+    f.covariance -= pose_bias_.covariance();
+    f.covariance = 0.5 * (f.covariance + f.covariance.transpose());
+  }
   if (!estimate_cd_) {  // a fixed coefficient: the model's, no variance, no correlation
     f.state[6] = model_.type() == MotionModelType::kDrag ? model_.drag_coefficient() : 0.0;
     f.covariance.row(6).setZero();
     f.covariance.col(6).setZero();
+    Matrix7d no_cd = Matrix7d::Identity();
+    no_cd(6, 6) = 0.0;
+    pose_bias_.premultiply(no_cd);
   }
   if (params_.variant == EkfVariant::kInitialState) {
     state_ = f;
@@ -46,8 +55,25 @@ void TrajectoryEkf::initialize(const FlightEstimate& at_ref, TimeNs last_measure
     state_.state << x, f.state[6];
     state_.covariance = full * f.covariance * full.transpose();
     state_.stamp = last_measurement_stamp;
+    pose_bias_.premultiply(full);
   }
   last_stamp_ = last_measurement_stamp;
+}
+
+FlightEstimate TrajectoryEkf::flight_state() const {
+  FlightEstimate f = state_;
+  if (!pose_bias_.empty()) f.covariance += pose_bias_.covariance();
+  return f;
+}
+
+PoseBiasTerms TrajectoryEkf::pose_bias_at(TimeNs t) const {
+  PoseBiasTerms out = pose_bias_;
+  Eigen::Matrix<double, 6, 7> f;
+  state_at(t, &f);
+  Matrix7d full = Matrix7d::Identity();
+  full.topRows<6>() = f;
+  out.premultiply(full);
+  return out;
 }
 
 Matrix7d TrajectoryEkf::process_noise(double dt) const {
@@ -80,6 +106,7 @@ void TrajectoryEkf::predict(TimeNs t) {
     state_.state.head<6>() = x;
     state_.covariance = f * state_.covariance * f.transpose() + process_noise(dt);
     state_.stamp = t;
+    pose_bias_.premultiply(f);
   }
   last_stamp_ = t;
 }
@@ -104,17 +131,44 @@ EkfUpdateResult TrajectoryEkf::update(const Measurement& m) {
   Eigen::Matrix<double, 6, 7> f;
   const Vector6d x_now = state_at(m.stamp, &f);
   const Eigen::Vector3d p = x_now.head<3>();
+  // Schmidt-Kalman: z = h(p - c + b_xy) + [0, 0, b_yaw] + n with the robot's pose error b estimated b^ by
+  // the fit (0 for a robot it did not see) and left there: the error b - b^ (covariance Sigma_r, C =
+  // cov(e, b_r)) is a consider parameter. Its D Sigma D^T leaves R_k for the terms with the state's error:
+  // S_in = H P H^T - H C D^T - D C^T H^T + D Sigma D^T + R_n, K = (P H^T - C D^T) S_in^-1.
+  const bool shares_pose_error = m.pose_source >= 0;
+  Eigen::Vector3d camera = m.camera_position;
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d bias_covariance = m.pose_bias_covariance;
+  if (shares_pose_error && pose_bias_.has(m.pose_source)) {
+    bias = pose_bias_.estimate(m.pose_source);
+    bias_covariance = pose_bias_.source_covariance(m.pose_source);
+    camera.head<2>() -= bias.head<2>();
+  }
   // H = dh/dp * d(p_k)/dX (position rows of the transition; [I, t I, 0] for the ballistic model).
-  Eigen::Matrix<double, 3, 7> h = measurement_jacobian(p, m.camera_position) * f.topRows<3>();
-  const Eigen::Vector3d hz = measurement_function(p, m.camera_position);
-  const Eigen::Matrix3d r =
-      m.covariance + stamp_covariance(p, x_now.tail<3>(), m.camera_position, m.stamp_sigma_s);
-  const Innovation in = innovation(m.z, r, hz, h * state_.covariance * h.transpose());
+  Eigen::Matrix<double, 3, 7> h = measurement_jacobian(p, camera) * f.topRows<3>();
+  Eigen::Vector3d hz = measurement_function(p, camera);
+  hz.z() = wrap_angle(hz.z() + bias.z());
+  Eigen::Matrix3d r = m.covariance + stamp_covariance(p, x_now.tail<3>(), camera, m.stamp_sigma_s);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 7, 3> cross = Eigen::Matrix<double, 7, 3>::Zero();
+  if (shares_pose_error) {
+    r -= m.pose_bias_z_covariance;
+    d = pose_bias_jacobian(p, camera);
+    cross = pose_bias_.cross_covariance(m.pose_source);
+  }
+  const Matrix7d p_total = pose_bias_.empty() ? state_.covariance : flight_state().covariance;
+  Eigen::Matrix3d predicted = h * p_total * h.transpose();
+  if (shares_pose_error) {
+    const Eigen::Matrix3d hcd = h * cross * d.transpose();
+    predicted += d * bias_covariance * d.transpose() - hcd - hcd.transpose();
+  }
+  const Innovation in = innovation(m.z, r, hz, predicted);
   out.innovation = in.y;
   out.innovation_covariance = in.s;
   out.nis = in.nis;
   h.row(0) *= in.distance_row_scale;
-  const Eigen::Matrix<double, 7, 3> pht = state_.covariance * h.transpose();
+  d.row(0) *= in.distance_row_scale;
+  const Eigen::Matrix<double, 7, 3> pht = p_total * h.transpose() - cross * d.transpose();
   const Eigen::LDLT<Eigen::Matrix3d> s_ldlt(in.s);
   if (!std::isfinite(out.nis) || out.nis > gate_) return out;
   const Eigen::Matrix<double, 7, 3> k = s_ldlt.solve(pht.transpose()).transpose();
@@ -123,9 +177,12 @@ EkfUpdateResult TrajectoryEkf::update(const Measurement& m) {
     const PhysicsParams& ph = model_.physics();
     state_.state[6] = std::clamp(state_.state[6], ph.drag_coefficient_min, ph.drag_coefficient_max);
   }
+  // Joseph form (right for any gain) on the noise part; the pose errors' part through S.
   const Matrix7d ikh = Matrix7d::Identity() - k * h;
   state_.covariance = ikh * state_.covariance * ikh.transpose() + k * r * k.transpose();
   state_.covariance = 0.5 * (state_.covariance + state_.covariance.transpose());
+  pose_bias_.premultiply(ikh);
+  if (shares_pose_error) pose_bias_.add(m.pose_source, m.pose_bias_covariance, k * d);
   out.applied = true;
   return out;
 }
@@ -135,7 +192,7 @@ StateEstimate TrajectoryEkf::estimate_at(TimeNs t) const {
   out.stamp = t;
   Eigen::Matrix<double, 6, 7> f;
   out.state = state_at(t, &f);
-  Matrix7d p = state_.covariance;
+  Matrix7d p = pose_bias_.empty() ? state_.covariance : flight_state().covariance;
   if (params_.variant == EkfVariant::kCurrentState && t > state_.stamp)
     p += process_noise(to_seconds(t - state_.stamp));
   out.covariance = f * p * f.transpose();

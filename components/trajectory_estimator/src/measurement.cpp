@@ -54,7 +54,8 @@ double wrap_angle(double a) {
 MeasurementResult make_measurement(const BallCandidate& c, TimeNs stamp,
                                    const geometry::PinholeCamera& camera,
                                    const geometry::Pose3& T_world_camera, const MeasurementParams& params,
-                                   double ball_radius_m, double camera_yaw_rate_radps) {
+                                   double ball_radius_m, double camera_yaw_rate_radps,
+                                   const PoseBias& pose_bias) {
   MeasurementResult out;
   if (!std::isfinite(c.u_px) || !std::isfinite(c.v_px) || !std::isfinite(c.radius_px)) {
     out.status = MeasurementStatus::kNonFinite;
@@ -131,14 +132,20 @@ MeasurementResult make_measurement(const BallCandidate& c, TimeNs stamp,
                           params.pose_timing_sigma_s * params.pose_timing_sigma_s);
     cov(2, 2) += turn2;
   }
-  cov = 0.5 * (cov + cov.transpose());
-
   Measurement m;
+  m.camera_position = T_world_camera.translation;
+  m.point = back_project(z, m.camera_position);
+  if (pose_bias.active()) {
+    const Eigen::Matrix3d d = pose_bias_jacobian(m.point, m.camera_position);
+    m.pose_source = pose_bias.source;
+    m.pose_bias_covariance = pose_bias.covariance;
+    m.pose_bias_z_covariance = d * pose_bias.covariance * d.transpose();
+    cov += m.pose_bias_z_covariance;
+  }
+  cov = 0.5 * (cov + cov.transpose());
   m.stamp = stamp;
   m.z = z;
   m.covariance = cov;
-  m.camera_position = T_world_camera.translation;
-  m.point = back_project(z, m.camera_position);
   m.pixel = Eigen::Vector2d(c.u_px, c.v_px);
   m.radius_px = c.radius_px;
   m.stamp_sigma_s = params.stamp_sigma_s;

@@ -17,43 +17,63 @@
 namespace msl::trajectory_estimator {
 namespace {
 
+// Every robot's pose error in one parameter block (slots of 3), so the costs' shapes stay fixed.
+constexpr int kBiasParams = 3 * MlEstimator::kMaxPoseSources;
+
 /// Residual of one measurement, whitened by sqrt-information: W (z_k - h(f(x0, t_k - t_ref))) (eq. 11-12).
 /// The drag coefficient is a parameter block of its own when it is estimated (CdResidual), else the
-/// constant of the motion model.
+/// constant of the motion model. A measurement with a pose-error slot is predicted from the camera its
+/// robot's error b corrects: h(p - c + b_xy) + [0, 0, b_yaw].
 class MeasurementResidual {
  public:
-  MeasurementResidual(const Measurement& m, double dt_s, const detail::MotionConstants& motion)
+  MeasurementResidual(const Measurement& m, double dt_s, const detail::MotionConstants& motion,
+                      int bias_slot = -1)
       : z_(m.z),
         camera_(m.camera_position),
         sqrt_info_(sqrt_information(m.covariance)),
         dt_(dt_s),
-        motion_(motion) {}
+        motion_(motion),
+        bias_slot_(bias_slot) {}
 
   template <typename T>
   bool operator()(const T* x0, T* residual) const {
     T x[6];
     detail::propagate(x0, dt_, motion_, x);
-    whitened(x, residual);
+    whitened(x, static_cast<const T*>(nullptr), residual);
+    return true;
+  }
+  template <typename T>
+  bool operator()(const T* x0, const T* biases, T* residual) const {
+    T x[6];
+    detail::propagate(x0, dt_, motion_, x);
+    whitened(x, biases, residual);
     return true;
   }
 
-  static ceres::CostFunction* Create(const Measurement& m, double dt_s,
-                                     const detail::MotionConstants& motion) {
-    return new ceres::AutoDiffCostFunction<MeasurementResidual, 3, 6>(
-        new MeasurementResidual(m, dt_s, motion));
+  static ceres::CostFunction* Create(const Measurement& m, double dt_s, const detail::MotionConstants& motion,
+                                     int bias_slot) {
+    auto* r = new MeasurementResidual(m, dt_s, motion, bias_slot);
+    if (bias_slot < 0) return new ceres::AutoDiffCostFunction<MeasurementResidual, 3, 6>(r);
+    return new ceres::AutoDiffCostFunction<MeasurementResidual, 3, 6, kBiasParams>(r);
   }
 
-  /// W (z - h(x)) of a ball state x at this measurement's time.
+  /// W (z - h(x)) of a ball state x at this measurement's time (biases: the pose-error block, or null).
   template <typename T>
-  void whitened(const T* x, T* residual) const {
+  void whitened(const T* x, const T* biases, T* residual) const {
     using std::asin;
     using std::atan2;
     using std::cos;
     using std::sin;
     using std::sqrt;
-    const T dx = x[0] - camera_.x();
-    const T dy = x[1] - camera_.y();
+    T dx = x[0] - camera_.x();
+    T dy = x[1] - camera_.y();
     const T dz = x[2] - camera_.z();
+    T yaw(0.0);
+    if (biases != nullptr && bias_slot_ >= 0) {
+      dx += biases[3 * bias_slot_];
+      dy += biases[3 * bias_slot_ + 1];
+      yaw = biases[3 * bias_slot_ + 2];
+    }
     const T dist = sqrt(dx * dx + dy * dy + dz * dz);
     T e[3];
     // Distance residual in inverse-distance space, expressed in metres: (z0 - d) z0 / d = z0^2 (1/d - 1/z0).
@@ -61,7 +81,7 @@ class MeasurementResidual {
     // order and removes the bias of weighting far (over-estimated) distances by R_k computed at z0.
     e[0] = (z_.x() - dist) * (z_.x() / dist);
     e[1] = z_.y() - asin(dz / dist);
-    const T dh = z_.z() - atan2(dy, dx);
+    const T dh = z_.z() - atan2(dy, dx) - yaw;
     e[2] = atan2(sin(dh), cos(dh));  // azimuth wrap-around
     for (int r = 0; r < 3; ++r) {
       residual[r] = sqrt_info_(r, 0) * e[0] + sqrt_info_(r, 1) * e[1] + sqrt_info_(r, 2) * e[2];
@@ -73,6 +93,7 @@ class MeasurementResidual {
   Eigen::Matrix3d sqrt_info_;
   double dt_;
   detail::MotionConstants motion_;
+  int bias_slot_ = -1;
 };
 
 /// All measurements of a drag-model segment in one cost: the state is propagated once through the sorted
@@ -81,8 +102,8 @@ class MeasurementResidual {
 class FlightResidual {
  public:
   FlightResidual(std::vector<MeasurementResidual> residuals, std::vector<double> dts,
-                 const detail::MotionConstants& motion)
-      : residuals_(std::move(residuals)), dts_(std::move(dts)), motion_(motion) {
+                 const detail::MotionConstants& motion, bool with_cd)
+      : residuals_(std::move(residuals)), dts_(std::move(dts)), motion_(motion), with_cd_(with_cd) {
     for (std::size_t k = 0; k < dts_.size(); ++k) (dts_[k] >= 0.0 ? forward_ : backward_).push_back(k);
     std::sort(forward_.begin(), forward_.end(),
               [&](std::size_t a, std::size_t b) { return dts_[a] < dts_[b]; });
@@ -91,27 +112,45 @@ class FlightResidual {
   }
 
   template <typename T>
-  bool operator()(const T* x0, const T* cd, T* residual) const {
-    run(x0, cd[0], residual);
+  bool operator()(const T* x0, const T* cd, const T* biases, T* residual) const {
+    run(x0, cd[0], biases, residual);
+    return true;
+  }
+  // The second block is Cd (with_cd) or the pose errors.
+  template <typename T>
+  bool operator()(const T* x0, const T* second, T* residual) const {
+    if (with_cd_) {
+      run(x0, second[0], static_cast<const T*>(nullptr), residual);
+    } else {
+      run(x0, fixed_cd<T>(), second, residual);
+    }
     return true;
   }
   template <typename T>
   bool operator()(const T* x0, T* residual) const {
-    run(x0, T(motion_.k_drag / std::max(1e-12, motion_.k_per_cd)), residual);
+    run(x0, fixed_cd<T>(), static_cast<const T*>(nullptr), residual);
     return true;
   }
 
   static ceres::CostFunction* Create(std::vector<MeasurementResidual> r, std::vector<double> dts,
-                                     const detail::MotionConstants& motion, bool with_cd) {
+                                     const detail::MotionConstants& motion, bool with_cd, bool with_biases) {
     const int n = static_cast<int>(3 * r.size());
-    auto* f = new FlightResidual(std::move(r), std::move(dts), motion);
+    auto* f = new FlightResidual(std::move(r), std::move(dts), motion, with_cd);
+    if (with_cd && with_biases)
+      return new ceres::AutoDiffCostFunction<FlightResidual, ceres::DYNAMIC, 6, 1, kBiasParams>(f, n);
     if (with_cd) return new ceres::AutoDiffCostFunction<FlightResidual, ceres::DYNAMIC, 6, 1>(f, n);
+    if (with_biases)
+      return new ceres::AutoDiffCostFunction<FlightResidual, ceres::DYNAMIC, 6, kBiasParams>(f, n);
     return new ceres::AutoDiffCostFunction<FlightResidual, ceres::DYNAMIC, 6>(f, n);
   }
 
  private:
   template <typename T>
-  void run(const T* x0, const T& cd, T* residual) const {
+  T fixed_cd() const {
+    return T(motion_.k_drag / std::max(1e-12, motion_.k_per_cd));
+  }
+  template <typename T>
+  void run(const T* x0, const T& cd, const T* biases, T* residual) const {
     for (const auto* order : {&forward_, &backward_}) {
       T s[6], next[6];
       for (int i = 0; i < 6; ++i) s[i] = x0[i];
@@ -120,7 +159,7 @@ class FlightResidual {
         detail::propagate_cd(s, dts_[k] - t, motion_, cd, next);
         for (int i = 0; i < 6; ++i) s[i] = next[i];
         t = dts_[k];
-        residuals_[k].whitened(s, residual + 3 * k);
+        residuals_[k].whitened(s, biases, residual + 3 * k);
       }
     }
   }
@@ -129,6 +168,7 @@ class FlightResidual {
   std::vector<double> dts_;
   std::vector<std::size_t> forward_, backward_;
   detail::MotionConstants motion_;
+  bool with_cd_ = false;
 };
 
 /// Gaussian prior of the drag coefficient: (cd - mean) / sigma. Keeps Cd defined when the flight does not
@@ -143,6 +183,22 @@ struct CdPrior {
   }
   static ceres::CostFunction* Create(double mean, double sigma) {
     return new ceres::AutoDiffCostFunction<CdPrior, 1, 1>(new CdPrior{mean, sigma});
+  }
+};
+
+/// Prior of one pose-error slot: W b_slot with W^T W = Sigma^-1 (identity for an unused slot, which keeps
+/// it at 0). One residual per parameter, so the dof stay 3N - 6.
+struct BiasPrior {
+  Eigen::Matrix3d w = Eigen::Matrix3d::Identity();
+  int slot = 0;
+  template <typename T>
+  bool operator()(const T* biases, T* residual) const {
+    const T* b = biases + 3 * slot;
+    for (int r = 0; r < 3; ++r) residual[r] = w(r, 0) * b[0] + w(r, 1) * b[1] + w(r, 2) * b[2];
+    return true;
+  }
+  static ceres::CostFunction* Create(const Eigen::Matrix3d& w, int slot) {
+    return new ceres::AutoDiffCostFunction<BiasPrior, 3, kBiasParams>(new BiasPrior{w, slot});
   }
 };
 
@@ -208,6 +264,17 @@ MlResult MlEstimator::fit(const std::vector<Measurement>& ms, TimeNs t_ref,
   ceres::Problem problem;
   const MotionModel start_model = model_.with_drag_coefficient(cd);
   const bool drag = model_.type() == MotionModelType::kDrag;
+  // Pose-error slots: the sources in order of appearance, each with the prior of its first measurement.
+  std::vector<int> sources;
+  std::vector<Eigen::Matrix3d> priors;
+  for (const Measurement& m : ms) {
+    if (m.pose_source < 0 || static_cast<int>(sources.size()) >= kMaxPoseSources) continue;
+    if (std::find(sources.begin(), sources.end(), m.pose_source) != sources.end()) continue;
+    sources.push_back(m.pose_source);
+    priors.push_back(m.pose_bias_covariance);
+  }
+  const bool with_biases = !sources.empty();
+  Eigen::Matrix<double, kBiasParams, 1> biases = Eigen::Matrix<double, kBiasParams, 1>::Zero();
   std::vector<MeasurementResidual> flight;
   std::vector<double> dts;
   for (Measurement m : ms) {
@@ -215,19 +282,33 @@ MlResult MlEstimator::fit(const std::vector<Measurement>& ms, TimeNs t_ref,
     // Stamp error: R_k grows with the ball's image motion, taken at the starting state (one reweighting).
     const Vector6d at = start_model.propagate(x, dt);
     m.covariance += stamp_covariance(at.head<3>(), at.tail<3>(), m.camera_position, m.stamp_sigma_s);
+    const auto slot = std::find(sources.begin(), sources.end(), m.pose_source);
+    const int bias_slot = slot == sources.end() ? -1 : static_cast<int>(slot - sources.begin());
+    if (bias_slot >= 0) m.covariance -= m.pose_bias_z_covariance;  // the slot carries it
     if (drag) {
-      flight.emplace_back(m, dt, motion);
+      flight.emplace_back(m, dt, motion, bias_slot);
       dts.push_back(dt);
+    } else if (bias_slot >= 0) {
+      problem.AddResidualBlock(MeasurementResidual::Create(m, dt, motion, bias_slot), nullptr, x.data(),
+                               biases.data());
     } else {
-      problem.AddResidualBlock(MeasurementResidual::Create(m, dt, motion), nullptr, x.data());
+      problem.AddResidualBlock(MeasurementResidual::Create(m, dt, motion, -1), nullptr, x.data());
     }
   }
   if (drag) {
-    ceres::CostFunction* cost = FlightResidual::Create(std::move(flight), std::move(dts), motion, with_cd);
-    if (with_cd) {
-      problem.AddResidualBlock(cost, nullptr, x.data(), &cd);
-    } else {
-      problem.AddResidualBlock(cost, nullptr, x.data());
+    ceres::CostFunction* cost =
+        FlightResidual::Create(std::move(flight), std::move(dts), motion, with_cd, with_biases);
+    std::vector<double*> blocks = {x.data()};
+    if (with_cd) blocks.push_back(&cd);
+    if (with_biases) blocks.push_back(biases.data());
+    problem.AddResidualBlock(cost, nullptr, blocks);
+  }
+  if (with_biases) {
+    for (int slot = 0; slot < kMaxPoseSources; ++slot) {
+      const bool used = slot < static_cast<int>(sources.size());
+      const Eigen::Matrix3d w =
+          used ? sqrt_information(priors[static_cast<std::size_t>(slot)]) : Eigen::Matrix3d::Identity();
+      problem.AddResidualBlock(BiasPrior::Create(w, slot), nullptr, biases.data());
     }
   }
   if (with_cd) {
@@ -255,25 +336,39 @@ MlResult MlEstimator::fit(const std::vector<Measurement>& ms, TimeNs t_ref,
   out.flight.state << x, (model_.type() == MotionModelType::kDrag ? cd : 0.0);
   if (!out.verdict.solver_usable) return out;
 
-  // Covariance = (J^T J)^-1 of the whitened Jacobian at the solution (7x7 with Cd, prior included).
+  // Covariance = (J^T J)^-1 of the whitened Jacobian at the solution (7x7 with Cd, prior included; with pose
+  // errors the state's marginal over them).
   double cost = 0.0;
   ceres::CRSMatrix jac;
   ceres::Problem::EvaluateOptions eval;
   eval.parameter_blocks = {x.data()};
   if (with_cd) eval.parameter_blocks.push_back(&cd);
+  if (with_biases) eval.parameter_blocks.push_back(biases.data());
   problem.Evaluate(eval, &cost, nullptr, nullptr, &jac);
   out.chi2 = 2.0 * cost;
   out.normalized_cost = out.dof > 0 ? out.chi2 / out.dof : INFINITY;
   const int np = with_cd ? 7 : 6;
-  Eigen::MatrixXd info = Eigen::MatrixXd::Zero(np, np);
+  const int nb = 3 * static_cast<int>(sources.size());  // used slots; the others are independent of all
+  const int n_all = np + nb;
+  Eigen::MatrixXd info = Eigen::MatrixXd::Zero(n_all, n_all);
   for (int r = 0; r < jac.num_rows; ++r) {
-    Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(np);
-    for (int k = jac.rows[r]; k < jac.rows[r + 1]; ++k) row[jac.cols[k]] = jac.values[k];
+    Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(n_all);
+    for (int k = jac.rows[r]; k < jac.rows[r + 1]; ++k)
+      if (jac.cols[k] < n_all) row[jac.cols[k]] = jac.values[k];
     info += row.transpose() * row;
   }
   Eigen::LLT<Eigen::MatrixXd> llt(info);
   if (llt.info() == Eigen::Success) {
-    const Eigen::MatrixXd cov = llt.solve(Eigen::MatrixXd::Identity(np, np));
+    const Eigen::MatrixXd all = llt.solve(Eigen::MatrixXd::Identity(n_all, n_all));
+    const Eigen::MatrixXd cov = all.topLeftCorner(np, np);
+    if (with_biases) {
+      // Hand-off to the EKF's consider terms: error x^ - x = e_n + S (b - b^) with S = -P_xb P_bb^-1 (P_xb is
+      // the covariance of x^ - x and b^ - b), so that P_xx = P_n + S P_bb S^T.
+      const Eigen::MatrixXd p_bb = all.bottomRightCorner(nb, nb);
+      Eigen::Matrix<double, 7, Eigen::Dynamic> sens = Eigen::Matrix<double, 7, Eigen::Dynamic>::Zero(7, nb);
+      sens.topRows(np) = -p_bb.llt().solve(all.topRightCorner(np, nb).transpose()).transpose();
+      out.pose_bias.set(sources, biases.head(nb), p_bb, sens);
+    }
     out.flight.covariance.setZero();
     out.flight.covariance.topLeftCorner(np, np) = 0.5 * (cov + cov.transpose());
     out.estimate.covariance = out.flight.covariance.topLeftCorner<6, 6>();

@@ -152,7 +152,7 @@ FrameOutput TrackManager::process_frame(TimeNs stamp, const geometry::PoseHistor
 FrameOutput TrackManager::process_frame(TimeNs stamp, const std::optional<geometry::Pose3>& camera_pose,
                                         const geometry::PinholeCamera& camera,
                                         const std::vector<BallCandidate>& candidates,
-                                        double camera_yaw_rate_radps) {
+                                        double camera_yaw_rate_radps, const PoseBias& pose_bias) {
   FrameOutput out;
   out.stamp = stamp;
   if (last_stamp_ && stamp <= *last_stamp_) {
@@ -162,7 +162,8 @@ FrameOutput TrackManager::process_frame(TimeNs stamp, const std::optional<geomet
   } else {
     last_stamp_ = stamp;
     out.counters.frames_processed = 1;
-    const Frame frame = measure(stamp, *camera_pose, camera, candidates, camera_yaw_rate_radps, &out);
+    const Frame frame =
+        measure(stamp, *camera_pose, camera, candidates, camera_yaw_rate_radps, pose_bias, &out);
     const std::vector<TrackPrediction> predictions = predict(frame, &out);
     const std::vector<int> assignment = associate(frame, predictions);
     update(frame, assignment, &out);
@@ -178,7 +179,7 @@ FrameOutput TrackManager::process_frame(TimeNs stamp, const std::optional<geomet
 TrackManager::Frame TrackManager::measure(TimeNs stamp, const geometry::Pose3& camera_pose,
                                           const geometry::PinholeCamera& camera,
                                           const std::vector<BallCandidate>& candidates, double yaw_rate,
-                                          FrameOutput* out) const {
+                                          const PoseBias& pose_bias, FrameOutput* out) const {
   Frame f;
   f.stamp = stamp;
   f.pose = camera_pose;
@@ -202,7 +203,7 @@ TrackManager::Frame TrackManager::measure(TimeNs stamp, const geometry::Pose3& c
   for (const std::size_t i : order) {
     const MeasurementResult r =
         make_measurement(candidates[i], stamp, camera, camera_pose, params_.measurement,
-                         params_.physics.ball_radius_m, yaw_rate);
+                         params_.physics.ball_radius_m, yaw_rate, pose_bias);
     switch (r.status) {
       case MeasurementStatus::kOk:
         break;
@@ -533,7 +534,7 @@ void TrackManager::try_ml(Track& t, const Frame& frame, FrameOutput* out) {
 
 void TrackManager::start_ekf(Track& t, TimeNs stamp, const std::string& why, FrameOutput* out) {
   t.ekf.emplace(params_.ekf, t.model);
-  t.ekf->initialize(t.ml->flight, t.ml_last_stamp);
+  t.ekf->initialize(t.ml->flight, t.ml_last_stamp, t.ml->pose_bias);
   t.phase = TrackPhase::kEkf;
   t.consecutive_high_nis = 0;
   event(out, stamp, t, TrackEventKind::kEkf, why);
@@ -581,6 +582,11 @@ void TrackManager::maybe_bounce(Track& t, TimeNs stamp, FrameOutput* out) {
   seed.covariance.setZero();
   seed.covariance.topLeftCorner<6, 6>() = cov;
   seed.covariance(6, 6) = t.ekf->flight_state().covariance(6, 6);  // the ball keeps its drag
+  // The pose errors' terms go through the bounce; the drag coefficient's share joins its noise part.
+  PoseBiasTerms pose_bias = t.ekf->pose_bias_at(t_impact);
+  Matrix7d through = Matrix7d::Zero();
+  through.topLeftCorner<6, 6>() = j;
+  pose_bias.premultiply(through);
   if (rolls) {
     x[5] = 0.0;
     seed.state[5] = 0.0;
@@ -588,7 +594,7 @@ void TrackManager::maybe_bounce(Track& t, TimeNs stamp, FrameOutput* out) {
     t.model = rolling_model_;
   }
   t.ekf.emplace(params_.ekf, t.model);
-  t.ekf->initialize(seed, t_impact);
+  t.ekf->initialize(seed, t_impact, pose_bias);
   ++t.segment;
   t.segment_measurements.clear();
   t.consecutive_high_nis = 0;

@@ -1,5 +1,6 @@
 add_executable(test_team_estimator test_team_fusion.cpp)
-target_link_libraries(test_team_estimator PRIVATE msl_team_estimator_core msl_te_scene_sim GTest::gtest_main)
+target_link_libraries(test_team_estimator PRIVATE msl_team_estimator_core msl_landing_bound msl_te_scene_sim
+                                                  GTest::gtest_main)
 gtest_discover_tests(test_team_estimator DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 if(TARGET msl_team_estimator)

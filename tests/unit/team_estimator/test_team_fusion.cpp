@@ -1,9 +1,11 @@
 // TeamFusion: a lob seen by the still keeper from the front and by a second robot from the side (7.9 m
-// apart), the frames of both fused, against the keeper alone; frames out of order across robots, a robot that
+// apart), the frames of both fused, against the keeper alone and against the team's Cramer-Rao bound; the
+// robots' world poses off by a constant error; clock offsets; frames out of order across robots, a robot that
 // goes silent mid-flight, unknown robots. Synthetic scene of the trajectory estimator tests (scene_sim.hpp):
-// 0.5 px noise, drag lobs with Cd 0.28 (unknown to the estimator), 30 fps.
+// 0.5 px noise, drag lobs with Cd 0.28 or Cd drawn from the estimator's prior (unknown to it), 30 fps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -11,7 +13,9 @@
 #include <random>
 #include <set>
 
+#include "msl/evaluation/landing_crlb.hpp"
 #include "msl/team_estimator/team_fusion.hpp"
+#include "msl/trajectory_estimator/chi_square.hpp"
 #include "scene_sim.hpp"
 
 namespace msl::team_estimator {
@@ -27,11 +31,17 @@ sim::RobotMotion side_robot() {
   return r;
 }
 
-sim::Kick lob(std::mt19937& rng) {
+// Cd 0.28, or drawn from the estimator's prior (0.3 +- 0.1, within the footballs' 0.15-0.5).
+sim::Kick lob(std::mt19937& rng, bool cd_from_prior) {
   std::uniform_real_distribution<double> speed(8.6, 9.5), el(30.0, 42.0), lx(-7.5, -6.0), ly(-0.5, 1.0);
   sim::Kick k = sim::make_lob(speed(rng), el(rng), Eigen::Vector2d(lx(rng), ly(rng)), 0.1);
   k.model = te::MotionModelType::kDrag;
   k.physics.drag_coefficient = 0.28;
+  if (cd_from_prior) {
+    const te::PhysicsParams prior;
+    std::normal_distribution<double> cd(prior.drag_coefficient, prior.drag_coefficient_sigma);
+    k.physics.drag_coefficient = std::clamp(cd(rng), 0.15, 0.5);
+  }
   return k;
 }
 
@@ -42,15 +52,45 @@ TeamParams two_robots() {
 }
 
 // Landing errors of the ball's track at the keeper's 5th and 10th frame after the kick and on its last frame
-// before the landing; none where no track had an impact prediction by then.
+// before the landing; none where no track had an impact prediction by then. NEES of its state (6) and of its
+// landing point (2) at the last frame.
 struct Errors {
   std::optional<double> at5, at10, last;
+  std::optional<double> nees_state, nees_landing;
+  std::optional<double> bound5, bound10, bound_last;  ///< Cramer-Rao bound (RMS) of the landing point there
   std::set<std::uint32_t> ids_after_silence;  ///< the ball's track ids in frames after the side robot's last
 };
 
-// The ball's track of each frame: the one nearest the true ball (within 1 m); the last frame's error.
+// How a flight is seen.
+struct RunOptions {
+  bool team = true;
+  double side_silent_after_s = 1e9;
+  // Each robot's believed camera pose is off by this much (fixed over the flight, direction and sign random):
+  // position [m] and heading [rad]; model_pose_error gives the estimator its covariance.
+  double position_error_m = 0.0;
+  double heading_error_rad = 0.0;
+  bool model_pose_error = true;
+  double side_clock_error_s = 0.0;  ///< the side robot's stamps are late by this, unknown to the estimator
+  // Cd of the lobs from the estimator's prior, and the bound with Cd unknown (its prior); else Cd 0.28, near
+  // the prior's mean, and the bound with Cd known (the prior would not be a valid bound on that set).
+  bool cd_from_prior = false;
+};
+
+struct PoseError {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double heading = 0.0;
+  geometry::Pose3 apply(const geometry::Pose3& truth) const {
+    geometry::Pose3 out = truth;
+    out.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ())) * truth.rotation;
+    out.translation.head<2>() += position;
+    return out;
+  }
+};
+
+// The ball's track of each frame: the one nearest the true ball (within 1 m); the last frame's error (and
+// NEES in errors).
 double landing_error(const std::vector<te::FrameOutput>& frames, const sim::Kick& kick, bool* found,
-                     std::set<std::uint32_t>* ids = nullptr, TimeNs ids_after = 0) {
+                     std::set<std::uint32_t>* ids = nullptr, TimeNs ids_after = 0, Errors* errors = nullptr) {
   double e = 0.0;
   *found = false;
   for (const te::FrameOutput& f : frames) {
@@ -63,9 +103,15 @@ double landing_error(const std::vector<te::FrameOutput>& frames, const sim::Kick
       const double d = (t.estimate.state.head<3>() - ball).norm();
       if (d >= nearest) continue;
       nearest = d;
-      e = (t.impact->point - kick.impact_point()).norm();
+      const Eigen::Vector2d de = t.impact->point - kick.impact_point();
+      e = de.norm();
       *found = true;
       id = t.id;
+      if (errors) {
+        const te::Vector6d dx = t.estimate.state - kick.at(to_seconds(f.stamp) - 1.0);
+        errors->nees_state = dx.dot(t.estimate.covariance.ldlt().solve(dx));
+        errors->nees_landing = de.dot(t.impact->covariance.ldlt().solve(de));
+      }
     }
     if (ids && id && f.stamp > ids_after) ids->insert(*id);
   }
@@ -73,14 +119,46 @@ double landing_error(const std::vector<te::FrameOutput>& frames, const sim::Kick
 }
 
 // One flight: keeper frames at the scene's stamps, the side robot's 11 ms later (cameras are not in step),
-// each delivered `delay` after its stamp; the team output is read after each keeper frame's turn.
-Errors run(const sim::Kick& kick, bool team, std::mt19937* rng, double side_silent_after_s = 1e9) {
+// each delivered 20 ms after its stamp; the team output is read after each keeper frame's turn.
+Errors run(const sim::Kick& kick, const RunOptions& o, std::mt19937* rng,
+           const sim::RobotMotion& keeper = sim::static_robot()) {
+  const bool team = o.team;
+  const double side_silent_after_s = o.side_silent_after_s;
   const auto camera = sim::default_camera();
-  const sim::RobotMotion keeper = sim::static_robot(), side = side_robot();
+  const sim::RobotMotion side = side_robot();
   TeamParams params = two_robots();
   params.latency_s = 0.05;
   TeamFusion fusion(params);
   Errors out;
+  PoseError pose_error[2];
+  std::uniform_real_distribution<double> direction(-M_PI, M_PI);
+  for (PoseError& p : pose_error) {
+    if (o.position_error_m == 0.0 && o.heading_error_rad == 0.0) break;
+    const double a = direction(*rng);
+    p.position = o.position_error_m * Eigen::Vector2d(std::cos(a), std::sin(a));
+    p.heading = direction(*rng) > 0.0 ? o.heading_error_rad : -o.heading_error_rad;
+  }
+  // The estimator's covariance of such an error: per axis, half the squared distance.
+  Eigen::Matrix3d pose_covariance = Eigen::Matrix3d::Zero();
+  pose_covariance.diagonal() << 0.5 * o.position_error_m * o.position_error_m,
+      0.5 * o.position_error_m * o.position_error_m, o.heading_error_rad * o.heading_error_rad;
+  // The bound: the true circles and poses of the frames so far, the true physics with Cd unknown (the
+  // estimator's prior), the pose errors unknown with their covariance.
+  te::EstimatorParams bound_params;
+  bound_params.motion_model = te::MotionModelType::kDrag;
+  bound_params.physics.drag_coefficient = kick.physics.drag_coefficient;
+  bound_params.physics.estimate_drag_coefficient = o.cd_from_prior;
+  bound_params.measurement.radius_sigma_fraction = 0.0;
+  bound_params.measurement.stamp_sigma_s = 0.0;
+  std::vector<evaluation::CrlbFrame> bound_frames;
+  const auto bound = [&]() -> std::optional<double> {
+    if (bound_frames.size() < 3) return std::nullopt;
+    const auto b = evaluation::landing_crlb(
+        bound_frames, kick.at(to_seconds(bound_frames.front().stamp) - 1.0), camera, bound_params,
+        sim::kPixelSigma, sim::kPixelSigma, {pose_covariance, pose_covariance});
+    if (!b) return std::nullopt;
+    return b->landing_sigma_m;
+  };
   std::optional<double> latest;
   const double t_land = kick.impact_time();
   int keeper_frames = 0;
@@ -92,31 +170,38 @@ Errors run(const sim::Kick& kick, bool team, std::mt19937* rng, double side_sile
       if ((robot == 1 && ts > side_silent_after_s) || ts > t_land) continue;
       TeamFrame f;
       f.robot = robot == 0 ? "/keeper" : "/robot2";
-      f.stamp = sim::stamp_of(ts);
-      f.T_world_camera = (robot == 0 ? keeper : side).camera_pose(ts);
+      f.stamp = sim::stamp_of(ts) + (robot == 1 ? from_seconds(o.side_clock_error_s) : 0);
+      const geometry::Pose3 truth = (robot == 0 ? keeper : side).camera_pose(ts);
+      f.T_world_camera = pose_error[robot].apply(truth);
+      if (o.model_pose_error) f.pose_covariance = pose_covariance;
       f.camera = camera;
       if (ts >= kick.t0_s)
-        if (auto c = sim::render(kick.at(ts).head<3>(), f.T_world_camera, camera, rng))
+        if (auto c = sim::render(kick.at(ts).head<3>(), truth, camera, rng)) {
           f.candidates.push_back(*c);
+          const auto exact = sim::render(kick.at(ts).head<3>(), truth, camera, nullptr);
+          bound_frames.push_back(
+              {sim::stamp_of(ts), truth, exact->u_px, exact->v_px, exact->radius_px, robot});
+        }
       fusion.add(f, f.stamp + 20'000'000);  // 20 ms over the wifi
     }
     const auto frames =
         fusion.process(sim::stamp_of(t) + 20'000'000 + from_seconds(params.latency_s) + 11'000'000);
     bool found = false;
     const double e = landing_error(frames, kick, &found, &out.ids_after_silence,
-                                   sim::stamp_of(std::min(side_silent_after_s, 100.0)));
+                                   sim::stamp_of(std::min(side_silent_after_s, 100.0)), &out);
     if (found) latest = e;
     if (t > kick.t0_s) {
       ++keeper_frames;
-      if (keeper_frames == 5) out.at5 = latest;
-      if (keeper_frames == 10) out.at10 = latest;
+      if (keeper_frames == 5) out.at5 = latest, out.bound5 = bound();
+      if (keeper_frames == 10) out.at10 = latest, out.bound10 = bound();
     }
   }
   bool found = false;
   const double e = landing_error(fusion.process(0, true), kick, &found, &out.ids_after_silence,
-                                 sim::stamp_of(std::min(side_silent_after_s, 100.0)));
+                                 sim::stamp_of(std::min(side_silent_after_s, 100.0)), &out);
   if (found) latest = e;
   out.last = latest;
+  out.bound_last = bound();
   EXPECT_EQ(fusion.counters().frames_late, 0u);
   return out;
 }
@@ -124,16 +209,28 @@ Errors run(const sim::Kick& kick, bool team, std::mt19937* rng, double side_sile
 struct Summary {
   int runs = 0, tracked5 = 0, tracked10 = 0;
   double rms5 = 0.0, rms10 = 0.0, rms_last = 0.0;
+  double nees_state = 0.0, nees_landing = 0.0;  ///< means over the runs, at the last frame
+  int nees_runs = 0;
+  double bound5 = 0.0, bound10 = 0.0, bound_last = 0.0;  ///< RMS of the landing bound over the runs
 };
 
-Summary monte_carlo(bool team, int runs) {
+Summary monte_carlo(const RunOptions& options, int runs, const char* label,
+                    const sim::RobotMotion& keeper = sim::static_robot()) {
   std::mt19937 rng(16);
   Summary s;
-  double s5 = 0.0, s10 = 0.0, sl = 0.0;
-  int nl = 0;
+  double s5 = 0.0, s10 = 0.0, sl = 0.0, b5 = 0.0, b10 = 0.0, bl = 0.0;
+  int nl = 0, nb5 = 0, nb10 = 0, nbl = 0;
   for (int i = 0; i < runs; ++i) {
-    const sim::Kick kick = lob(rng);
-    const Errors e = run(kick, team, &rng);
+    const sim::Kick kick = lob(rng, options.cd_from_prior);
+    const Errors e = run(kick, options, &rng, keeper);
+    if (e.bound5) ++nb5, b5 += *e.bound5 * *e.bound5;
+    if (e.bound10) ++nb10, b10 += *e.bound10 * *e.bound10;
+    if (e.bound_last) ++nbl, bl += *e.bound_last * *e.bound_last;
+    if (e.nees_state && e.nees_landing) {
+      ++s.nees_runs;
+      s.nees_state += *e.nees_state;
+      s.nees_landing += *e.nees_landing;
+    }
     if (std::getenv("TEAM_VERBOSE"))
       std::printf("  run %d: %.3f %.3f %.3f\n", i, e.at5.value_or(-1), e.at10.value_or(-1),
                   e.last.value_or(-1));
@@ -145,30 +242,117 @@ Summary monte_carlo(bool team, int runs) {
   s.rms5 = s.tracked5 ? std::sqrt(s5 / s.tracked5) : NAN;
   s.rms10 = s.tracked10 ? std::sqrt(s10 / s.tracked10) : NAN;
   s.rms_last = nl ? std::sqrt(sl / nl) : NAN;
+  if (s.nees_runs) s.nees_state /= s.nees_runs, s.nees_landing /= s.nees_runs;
+  s.bound5 = nb5 ? std::sqrt(b5 / nb5) : NAN;
+  s.bound10 = nb10 ? std::sqrt(b10 / nb10) : NAN;
+  s.bound_last = nbl ? std::sqrt(bl / nbl) : NAN;
   std::printf(
-      "[%s] %d runs: landing RMS after 5 frames %.3f m (%d tracked), after 10 %.3f m (%d), last %.3f m\n",
-      team ? "two robots" : "keeper alone", s.runs, s.rms5, s.tracked5, s.rms10, s.tracked10, s.rms_last);
+      "[%s] %d runs: landing RMS after 5 frames %.3f m (%d tracked), after 10 %.3f m (%d), last %.3f m; "
+      "bound %.3f / %.3f / %.3f m; mean NEES at the last frame: state %.2f (6), landing %.2f (2)\n",
+      label, s.runs, s.rms5, s.tracked5, s.rms10, s.tracked10, s.rms_last, s.bound5, s.bound10, s.bound_last,
+      s.nees_state, s.nees_landing);
   return s;
+}
+
+RunOptions alone() {
+  RunOptions o;
+  o.team = false;
+  return o;
 }
 
 // GIVEN lobs seen by the keeper from the front and by a robot from the side
 // WHEN both robots' frames are fused, and the keeper's alone
 // THEN the team tracks every lob within 5 frames (the keeper alone: 2 of 20) and its landing error is far
-// below the keeper's early in the flight (range from two bearings instead of one camera's apparent radius).
-// Measured (seed 16, 20 lobs): RMS after 5 frames 0.182 m, after 10 0.051 m, last frame 0.004 m; the keeper
-// alone 3.443 m (2 tracked) / 0.548 m / 0.023 m. Issue 16 asks for 0.15 / 0.05 / 0.02 m.
+// below the keeper's early in the flight (range from two bearings instead of one camera's apparent radius),
+// within 1.5x the team's bound (Cd known: the lobs' 0.28 is near the prior's mean) from 10 frames on.
+// Measured (seed 16, 20 lobs): RMS after 5 frames 0.182 m, after 10 0.051 m, last frame 0.004 m, bound
+// 0.128 / 0.043 / 0.004 m; the keeper alone 3.443 m (2 tracked) / 0.548 m / 0.024 m, bound 3.012 / 0.674 /
+// 0.027 m. Issue 16 asks for 0.15 / 0.05 / 0.02 m.
 TEST(TeamFusion, TwoRobotsBeatOneEarlyInTheFlight) {
-  const Summary alone = monte_carlo(false, 20);
-  const Summary team = monte_carlo(true, 20);
+  const Summary keeper = monte_carlo(alone(), 20, "keeper alone");
+  const Summary team = monte_carlo(RunOptions{}, 20, "two robots");
   EXPECT_EQ(team.tracked5, team.runs);
-  EXPECT_LE(alone.tracked5, team.runs / 2);
+  EXPECT_LE(keeper.tracked5, team.runs / 2);
   EXPECT_EQ(team.tracked10, team.runs);
   // The limits leave room for the compilers: the fits' floating point differs between builds, and a few
   // lobs dominate each RMS (the sanitizer build: 0.243 / 0.055 m, the keeper alone 1.056 m / 0.485 m).
   EXPECT_LE(team.rms5, 0.30);
   EXPECT_LE(team.rms10, 0.075);
   EXPECT_LE(team.rms_last, 0.02);
-  EXPECT_LT(team.rms10, 0.2 * alone.rms10);
+  EXPECT_LT(team.rms10, 0.2 * keeper.rms10);
+  EXPECT_LE(team.rms5, 2.0 * team.bound5);
+  EXPECT_LE(team.rms10, 1.5 * team.bound10);
+  EXPECT_LE(team.rms_last, 1.5 * team.bound_last);
+}
+
+// Two-sided 95 % band of the mean of n NEES values of dof dimensions each.
+std::pair<double, double> nees_band(int dof, int n) {
+  return {te::chi_square_quantile(0.025, dof * n) / n, te::chi_square_quantile(0.975, dof * n) / n};
+}
+
+// GIVEN both robots' world poses off by 5 cm and 0.5 deg for the whole flight (direction and sign random,
+// unknown to the estimator, which has their covariance), lobs with Cd from the estimator's prior
+// THEN the fused track stays consistent: the mean NEES of its state and of its landing point at the last
+// frame is inside the 95 % chi-square band, where the same errors unmodelled give an NEES in the thousands;
+// and the landing errors are within 1.5x the bound with those errors unknown.
+// Measured (40 lobs): RMS 0.297 / 0.124 / 0.048 m after 5 / 10 frames / last, bound 0.211 / 0.116 / 0.046 m;
+// mean NEES of the state 5.20 (band 4.97-7.12), of the landing point 1.86 (1.43-2.67). Unmodelled: 1.794 /
+// 0.131 / 0.090 m, NEES 4972.
+// Issue 16's "at most 2x the limits" (0.30 / 0.10 / 0.04 m) is below the bound itself at 10 frames and last:
+// no estimator reaches it with these errors.
+TEST(TeamFusion, PoseErrorsKeepTheFusedTrackConsistent) {
+  RunOptions o;
+  o.position_error_m = 0.05;
+  o.heading_error_rad = 0.5 * M_PI / 180.0;
+  o.cd_from_prior = true;
+  const int runs = 40;
+  const Summary modelled = monte_carlo(o, runs, "pose errors, modelled");
+  o.model_pose_error = false;
+  const Summary unmodelled = monte_carlo(o, runs, "pose errors, not modelled");
+  const auto [lo6, hi6] = nees_band(6, modelled.nees_runs);
+  const auto [lo2, hi2] = nees_band(2, modelled.nees_runs);
+  std::printf("95%% bands: state [%.2f, %.2f], landing [%.2f, %.2f]\n", lo6, hi6, lo2, hi2);
+  EXPECT_EQ(modelled.nees_runs, runs);
+  EXPECT_GE(modelled.nees_state, lo6);
+  EXPECT_LE(modelled.nees_state, hi6);
+  EXPECT_GE(modelled.nees_landing, lo2);
+  EXPECT_LE(modelled.nees_landing, hi2);
+  EXPECT_GT(unmodelled.nees_state, 10 * hi6);
+  EXPECT_EQ(modelled.tracked5, runs);
+  EXPECT_LE(modelled.rms5, 1.5 * modelled.bound5);
+  EXPECT_LE(modelled.rms10, 1.5 * modelled.bound10);
+  EXPECT_LE(modelled.rms_last, 1.5 * modelled.bound_last);
+  EXPECT_LT(modelled.rms_last, unmodelled.rms_last);
+}
+
+// GIVEN the side robot's clock off by 0, 2 and 5 ms (not configured)
+// THEN the landing errors grow with it (a 5 ms offset is 4 cm of ball travel at 9 m/s): measured 0.182 /
+// 0.051 / 0.004 m, 0.191 / 0.052 / 0.008 m and 0.230 / 0.055 / 0.018 m after 5 / 10 frames / last; the NEES
+// at the last frame 4.5, 47 and 275 (an offset is not in the covariance: configure it, clock_offsets_s).
+TEST(TeamFusion, LandingErrorAgainstClockOffsets) {
+  double last[3] = {0, 0, 0};
+  const double offsets_ms[3] = {0.0, 2.0, 5.0};
+  for (int i = 0; i < 3; ++i) {
+    RunOptions o;
+    o.side_clock_error_s = offsets_ms[i] * 1e-3;
+    char label[64];
+    std::snprintf(label, sizeof label, "side clock %+.0f ms", offsets_ms[i]);
+    const Summary s = monte_carlo(o, 20, label);
+    EXPECT_EQ(s.tracked10, s.runs);
+    last[i] = s.rms_last;
+  }
+  EXPECT_LE(last[2], 0.05);
+}
+
+// GIVEN the keeper driving while the side robot stands
+// THEN the fused track meets the limits of a still keeper's (measured 0.189 / 0.053 / 0.004 m, bound 0.131 /
+// 0.044 / 0.004 m).
+TEST(TeamFusion, DrivingKeeperAndSideRobot) {
+  const Summary team = monte_carlo(RunOptions{}, 20, "driving keeper + side robot", sim::moving_robot());
+  EXPECT_EQ(team.tracked5, team.runs);
+  EXPECT_LE(team.rms5, 0.30);
+  EXPECT_LE(team.rms10, 0.075);
+  EXPECT_LE(team.rms_last, 0.02);
 }
 
 // GIVEN the side robot goes silent 0.4 s into the flight
@@ -176,8 +360,10 @@ TEST(TeamFusion, TwoRobotsBeatOneEarlyInTheFlight) {
 // absent after robot_timeout_s.
 TEST(TeamFusion, ARobotThatGoesSilentLeavesTheTrackToTheOthers) {
   std::mt19937 rng(3);
-  const sim::Kick kick = lob(rng);
-  const Errors e = run(kick, true, &rng, 0.5);
+  const sim::Kick kick = lob(rng, false);
+  RunOptions o;
+  o.side_silent_after_s = 0.5;
+  const Errors e = run(kick, o, &rng);
   ASSERT_TRUE(e.last);
   EXPECT_LE(*e.last, 0.05);  // the keeper alone's last-frame error (0.023 m RMS above)
   EXPECT_EQ(e.ids_after_silence.size(), 1u);

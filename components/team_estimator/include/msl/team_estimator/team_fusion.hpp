@@ -29,6 +29,9 @@ struct TeamFrame {
   geometry::PinholeCamera camera;  ///< the robot's camera model
   std::vector<trajectory_estimator::BallCandidate> candidates;
   double camera_yaw_rate_radps = 0.0;  ///< the camera's yaw rate at the stamp (stamp-error term of R)
+  /// Covariance of the camera pose's error over [x, y, yaw] that stays over a flight (the robot's
+  /// self-localisation) [m^2, m^2, rad^2]; zero = none. The fits keep each robot's share (pose_bias.hpp).
+  Eigen::Matrix3d pose_covariance = Eigen::Matrix3d::Zero();
 };
 
 /// A robot of the team.
@@ -37,11 +40,15 @@ struct RobotParams {
   double clock_offset_s = 0.0;  ///< robot clock minus team clock (chrony / PTP residual) [s]
 };
 
+/// A robot's estimator parameters, but the EKF takes over after 20 measurements (10 frames of two robots)
+/// instead of 10: the ML fit estimates each robot's pose error, the filter only considers it.
+trajectory_estimator::EstimatorParams team_estimator_params();
+
 struct TeamParams {
   std::vector<RobotParams> robots;  ///< frames of any other robot are refused and counted
   double latency_s = 0.1;           ///< frames are held this long for slower robots' frames [s]
   double robot_timeout_s = 1.0;     ///< a robot silent this long is absent [s]
-  trajectory_estimator::EstimatorParams estimator;
+  trajectory_estimator::EstimatorParams estimator = team_estimator_params();
 };
 
 struct TeamCounters {
@@ -80,6 +87,7 @@ class TeamFusion {
   struct Robot {
     RobotParams params;
     RobotStatus status;
+    int index = 0;  // in params.robots: the source of its pose error
   };
   TeamParams params_;
   trajectory_estimator::TrackManager manager_;

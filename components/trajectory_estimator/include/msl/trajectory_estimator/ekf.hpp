@@ -6,11 +6,14 @@
 // compared in inverse-distance space (y0 = (z0 - h0) z0 / h0), like the ML residual, because the apparent
 // radius (~ 1/d) is what carries Gaussian noise. With a drag model that estimates Cd the state has a 7th
 // component, the drag coefficient (random walk q_drag_coefficient_1ps); otherwise it is fixed (zero
-// variance).
+// variance). Measurements that share a flight-constant camera pose error (a robot of a team, pose_bias.hpp)
+// update it as a Schmidt-Kalman filter: the error is a consider parameter, its cross-covariance with the
+// state enters the gain and the innovation covariance, and the published covariance is P + S Sigma S^T.
 #pragma once
 
 #include "msl/trajectory_estimator/motion_model.hpp"
 #include "msl/trajectory_estimator/params.hpp"
+#include "msl/trajectory_estimator/pose_bias.hpp"
 #include "msl/trajectory_estimator/types.hpp"
 
 namespace msl::trajectory_estimator {
@@ -34,8 +37,10 @@ class TrajectoryEkf {
  public:
   TrajectoryEkf(const EkfParams& params, const MotionModel& model);
 
-  /// Seeds the filter with a state at t_ref (e.g. the ML fit) and the time of the last measurement it used.
-  void initialize(const FlightEstimate& at_ref, TimeNs last_measurement_stamp);
+  /// Seeds the filter with a state at t_ref (e.g. the ML fit) and the time of the last measurement it used;
+  /// pose_bias: the seed's pose-error terms (its covariance includes them).
+  void initialize(const FlightEstimate& at_ref, TimeNs last_measurement_stamp,
+                  const PoseBiasTerms& pose_bias = {});
   /// Same with the model's drag coefficient, known (zero variance).
   void initialize(const StateEstimate& at_ref, TimeNs last_measurement_stamp);
   bool initialized() const { return initialized_; }
@@ -51,12 +56,14 @@ class TrajectoryEkf {
   /// variant process noise is added for t after the last update).
   StateEstimate estimate_at(TimeNs t) const;
   /// Internal state: at t_ref (initial-state variant) or at the last update (current-state variant).
-  StateEstimate state() const { return state_.kinematic(); }
-  /// The same with the drag coefficient.
-  const FlightEstimate& flight_state() const { return state_; }
+  StateEstimate state() const { return flight_state().kinematic(); }
+  /// The same with the drag coefficient (covariance with the pose-error terms).
+  FlightEstimate flight_state() const;
+  /// Pose-error terms at time t (S propagated like the state).
+  PoseBiasTerms pose_bias_at(TimeNs t) const;
   /// Current drag coefficient estimate and its 1-sigma (0 when fixed).
   double drag_coefficient() const { return state_.drag_coefficient(); }
-  double drag_coefficient_sigma() const { return state_.drag_coefficient_sigma(); }
+  double drag_coefficient_sigma() const { return flight_state().drag_coefficient_sigma(); }
   TimeNs last_stamp() const { return last_stamp_; }
   const EkfParams& params() const { return params_; }
   const MotionModel& model() const { return model_; }
@@ -71,7 +78,8 @@ class TrajectoryEkf {
   double gate_ = 0.0;
   bool initialized_ = false;
   bool estimate_cd_ = false;
-  FlightEstimate state_;
+  FlightEstimate state_;  // covariance: the noise part (without pose_bias_)
+  PoseBiasTerms pose_bias_;
   TimeNs last_stamp_ = 0;
 };
 

@@ -10,6 +10,7 @@
 #include "msl/geometry/camera_model.hpp"
 #include "msl/geometry/pose.hpp"
 #include "msl/trajectory_estimator/params.hpp"
+#include "msl/trajectory_estimator/pose_bias.hpp"
 #include "msl/trajectory_estimator/types.hpp"
 
 namespace msl::trajectory_estimator {
@@ -33,11 +34,13 @@ struct MeasurementResult {
 /// with G = dz/d(u, v, r) by central differences, plus the camera pose noise of params; sigma_dist therefore
 /// grows as d^2 sigma_r / (f R).
 /// camera_yaw_rate_radps: the camera's yaw rate at the stamp; with params.stamp_sigma_s it adds the azimuth
-/// error of a stamp off the exposure while the camera turns.
+/// error of a stamp off the exposure while the camera turns. pose_bias: the camera pose's flight-constant
+/// error (a robot of a team), added to R_k as D Sigma D^T and kept on the measurement for the fits' S terms.
 MeasurementResult make_measurement(const BallCandidate& candidate, TimeNs stamp,
                                    const geometry::PinholeCamera& camera,
                                    const geometry::Pose3& T_world_camera, const MeasurementParams& params,
-                                   double ball_radius_m, double camera_yaw_rate_radps = 0.0);
+                                   double ball_radius_m, double camera_yaw_rate_radps = 0.0,
+                                   const PoseBias& pose_bias = {});
 
 /// Covariance a stamp error of stamp_sigma_s adds to the measurement of a ball at p_world moving at v_world
 /// seen from camera_world: J J^T sigma^2 with J = dh/dp v [m^2, rad^2].

@@ -7,6 +7,7 @@
 
 #include "msl/trajectory_estimator/motion_model.hpp"
 #include "msl/trajectory_estimator/params.hpp"
+#include "msl/trajectory_estimator/pose_bias.hpp"
 #include "msl/trajectory_estimator/types.hpp"
 
 namespace msl::trajectory_estimator {
@@ -28,10 +29,12 @@ struct MlVerdict {
   }
 };
 
-/// Result of a fit. covariance = (J^T R^-1 J)^-1 at the solution.
+/// Result of a fit. covariance = (J^T R^-1 J)^-1 at the solution: with measurements that share a
+/// flight-constant pose error (pose_bias.hpp), the marginal of the state over the jointly fitted errors.
 struct MlResult {
   StateEstimate estimate;        ///< state at t_ref (estimate.stamp = t_ref) and its covariance
   FlightEstimate flight;         ///< the same with the drag coefficient (estimated, or fixed: zero variance)
+  PoseBiasTerms pose_bias;       ///< the fitted pose errors and the state's sensitivity S to them, at t_ref
   double chi2 = 0.0;             ///< sum_k e_k^T R_k^-1 e_k at the solution (2 x Ceres cost)
   int dof = 0;                   ///< 3N - 6
   double normalized_cost = 0.0;  ///< chi2 / dof (about 1 for a consistent fit)
@@ -43,12 +46,16 @@ struct MlResult {
 /// ML batch estimator; copyable, stateless between fits.
 class MlEstimator {
  public:
+  static constexpr int kMaxPoseSources = 5;  ///< an MSL team
   MlEstimator(const MlParams& params, const MotionModel& model);
 
   /// Fits the measurements (any order; stamps relative to t_ref). initial_guess: state at t_ref to start from
   /// (e.g. the previous fit); otherwise the closed-form initialisation. With a drag model that estimates Cd
   /// (PhysicsParams::estimate_drag_coefficient) Cd is a 7th unknown with a Gaussian prior
   /// (drag_coefficient, drag_coefficient_sigma) and bounds; drag_guess starts it elsewhere than the prior.
+  /// Measurements with a pose_source share that source's error b, a 3-parameter block with its prior
+  /// N(0, pose_bias_covariance) (R_k without D Sigma D^T): up to kMaxPoseSources sources, the others' errors
+  /// stay white in R_k.
   MlResult fit(const std::vector<Measurement>& measurements, TimeNs t_ref,
                const std::optional<Vector6d>& initial_guess = std::nullopt,
                const std::optional<double>& drag_guess = std::nullopt) const;

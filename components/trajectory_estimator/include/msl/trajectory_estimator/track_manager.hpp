@@ -134,10 +134,11 @@ class TrackManager {
   explicit TrackManager(const EstimatorParams& params = EstimatorParams{}, std::uint32_t first_id = 1);
 
   /// One frame: predict, associate, update, prune, then outputs. camera_pose = T_world_camera at the image
-  /// stamp (none: frame dropped and counted).
+  /// stamp (none: frame dropped and counted); pose_bias: its flight-constant error (a team's robot).
   FrameOutput process_frame(TimeNs stamp, const std::optional<geometry::Pose3>& camera_pose,
                             const geometry::PinholeCamera& camera,
-                            const std::vector<BallCandidate>& candidates, double camera_yaw_rate_radps = 0.0);
+                            const std::vector<BallCandidate>& candidates, double camera_yaw_rate_radps = 0.0,
+                            const PoseBias& pose_bias = {});
   /// Same, with the camera pose looked up in a pose history at the image stamp.
   FrameOutput process_frame(TimeNs stamp, const geometry::PoseHistory& camera_poses,
                             const geometry::PinholeCamera& camera,
@@ -191,7 +192,8 @@ class TrackManager {
 
   // The steps of a frame (process_frame calls them in this order); no per-frame state is kept in members.
   Frame measure(TimeNs stamp, const geometry::Pose3& pose, const geometry::PinholeCamera& camera,
-                const std::vector<BallCandidate>& candidates, double yaw_rate, FrameOutput* out) const;
+                const std::vector<BallCandidate>& candidates, double yaw_rate, const PoseBias& pose_bias,
+                FrameOutput* out) const;
   std::vector<TrackPrediction> predict(const Frame& frame, FrameOutput* out);
   std::vector<int> associate(const Frame& frame, const std::vector<TrackPrediction>& predictions) const;
   void update(const Frame& frame, const std::vector<int>& assignment, FrameOutput* out);

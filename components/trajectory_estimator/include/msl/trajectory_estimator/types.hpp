@@ -39,6 +39,11 @@ struct Measurement {
   double radius_px = 0.0;                                     ///< candidate radius [px]
   double stamp_sigma_s =
       0.0;  ///< 1-sigma of the stamp against the true exposure time [s] (see stamp_covariance)
+  /// The flight-constant camera pose error this measurement shares with its robot's others (pose_bias.hpp):
+  /// its source (-1 = none), covariance over [x, y, yaw], and D Sigma D^T, which covariance includes.
+  int pose_source = -1;
+  Eigen::Matrix3d pose_bias_covariance = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d pose_bias_z_covariance = Eigen::Matrix3d::Zero();
 };
 
 /// A state estimate at a time: mean and covariance (same units as the state, row/col order x,y,z,vx,vy,vz).
