@@ -442,12 +442,56 @@ Scenario load_scenario_string(const std::string& yaml, const std::string& source
   return parse(root, source);
 }
 
-Scenario load_scenario(const std::string& path) {
+namespace {
+
+// overlay's keys over base's, maps merged recursively.
+YAML::Node merged(const YAML::Node& base, const YAML::Node& overlay) {
+  if (!base.IsMap() || !overlay.IsMap()) return YAML::Clone(overlay);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : overlay) {
+    const std::string key = kv.first.as<std::string>();
+    out[key] = out[key] ? merged(out[key], kv.second) : YAML::Clone(kv.second);
+  }
+  return out;
+}
+
+// The file's YAML with what it extends merged in (depth: a chain longer than a few files is a loop).
+YAML::Node load_with_extends(const std::string& path, int depth) {
   std::ifstream in(path);
   if (!in) throw ScenarioError(path + ":0: cannot open the scenario file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return load_scenario_string(ss.str(), path);
+  YAML::Node root;
+  try {
+    root = YAML::Load(ss.str());
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+  }
+  if (!root.IsMap() || !root["extends"]) return root;
+  const YAML::Node ext = root["extends"];
+  const std::string where = path + ":" + std::to_string(ext.Mark().line + 1) + ": key 'extends': ";
+  if (!ext.IsScalar()) throw ScenarioError(where + "expected a file name");
+  if (depth >= 8) throw ScenarioError(where + "more than 8 files extend each other (a loop?)");
+  const std::filesystem::path file(ext.as<std::string>());
+  const std::string base_path = (file.is_absolute() ? file : std::filesystem::path(path).parent_path() / file)
+                                    .lexically_normal()
+                                    .string();
+  YAML::Node base;
+  try {
+    base = load_with_extends(base_path, depth + 1);
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(where + e.what());
+  }
+  root.remove("extends");
+  return merged(base, root);
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path) {
+  const YAML::Node root = load_with_extends(path, 0);
+  if (root.IsNull()) return Scenario{};
+  return parse(root, path);
 }
 
 }  // namespace msl::scene

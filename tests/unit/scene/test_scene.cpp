@@ -50,6 +50,41 @@ TEST(Scenario, ErrorsNameFileLineAndKey) {
   EXPECT_THROW(sc::load_scenario("/nonexistent/scenario.yaml"), sc::ScenarioError);
 }
 
+// GIVEN the side robot's scenario, which extends the keeper lob THEN it has the keeper lob's ball, kick,
+// physics and robot description, and its own name, seed and robot pose; an extends loop or a missing base is
+// an error naming the file and the key.
+TEST(Scenario, ExtendsMergesAnotherScenario) {
+  const sc::Scenario keeper = sc::load_scenario(scenario_path("keeper_lob"));
+  const sc::Scenario side = sc::load_scenario(scenario_path("keeper_lob_side"));
+  EXPECT_EQ(side.name, "keeper_lob_side");
+  EXPECT_NE(side.seed, keeper.seed);
+  ASSERT_EQ(side.kicks.size(), keeper.kicks.size());
+  EXPECT_EQ(side.kicks[0].velocity_mps, keeper.kicks[0].velocity_mps);
+  EXPECT_DOUBLE_EQ(side.kicks[0].time_s, keeper.kicks[0].time_s);
+  EXPECT_DOUBLE_EQ(side.physics.drag_coefficient, keeper.physics.drag_coefficient);
+  EXPECT_DOUBLE_EQ(side.camera.rate_hz, keeper.camera.rate_hz);
+  EXPECT_DOUBLE_EQ(side.robot.initial_pose.x_m, -6.0);
+  EXPECT_DOUBLE_EQ(side.robot.initial_pose.y_m, -7.5);
+  EXPECT_NEAR(side.robot.initial_pose.theta_rad, 71.6 * M_PI / 180.0, 1e-12);
+  EXPECT_EQ(side.robot.path.size(), keeper.robot.path.size());
+
+  const auto dir = std::filesystem::temp_directory_path() / "msl_scenario_extends";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "a.yaml") << "extends: b.yaml\nname: a\n";
+  std::ofstream(dir / "b.yaml") << "extends: a.yaml\nname: b\n";
+  std::ofstream(dir / "c.yaml") << "name: c\nextends: missing.yaml\n";
+  for (const auto& [file, want] :
+       {std::pair<const char*, const char*>{"a.yaml", "a loop?"}, {"c.yaml", "c.yaml:2: key 'extends': "}}) {
+    try {
+      sc::load_scenario((dir / file).string());
+      ADD_FAILURE() << file << " loaded";
+    } catch (const sc::ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
 // Without drag the flight is the parabola of paper eq. 7; with Cd 0.25 drag at 10 m/s is 1.1-2.7 m/s^2.
 TEST(BallPhysics, ParabolaDragAndBounce) {
   sc::BallSpec ball;

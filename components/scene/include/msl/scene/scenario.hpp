@@ -183,7 +183,9 @@ struct Scenario {
 /// ball replace the defaults, and the scenario may not repeat those keys; the scenario keeps what is its own
 /// (where the robot starts and drives, kicks, field, rendering and camera timing). Angles in YAML are in
 /// degrees where the key ends in _deg; kicks may give velocity_mps: [vx, vy, vz] or speed_mps + elevation_deg
-/// + azimuth_deg (azimuth about world z from +x).
+/// + azimuth_deg (azimuth about world z from +x). `extends: FILE` (relative to the scenario) starts from
+/// another scenario file: its maps are merged key by key, anything else (a list, a value) is replaced; a
+/// second robot's view of the same flights is the file it extends with its own `name`, `seed` and `robot`.
 Scenario load_scenario(const std::string& path);
 /// Same, from YAML text; `source` names it in errors.
 Scenario load_scenario_string(const std::string& yaml, const std::string& source);
