@@ -1,7 +1,8 @@
 // sim_report: listens to /ball/tracks and /sim/ball_truth and, at shutdown, prints per flight whether a track
 // followed the ball and how far its predicted landing point was from the true one (the run command's result).
 // Given the scenario (and its time zero, as robot_sim), it also judges /ball/candidates against the true
-// ball's image and prints how many frames after the first detection the track came.
+// ball's image and prints how many frames after the first detection the track came. The topics are
+// parameters: a team deployment judges /team/ball/tracks against one robot's /sim/ball_truth.
 #include <msl_msgs/msg/BallCandidateArrayPubSubTypes.h>
 #include <msl_msgs/msg/BallStatePubSubTypes.h>
 #include <msl_msgs/msg/BallTrackArrayPubSubTypes.h>
@@ -47,6 +48,8 @@ int main(int argc, char** argv) {
   std::string scenario_path;
   std::int64_t time_zero_ns = 0;
   double time_zero_delay_s = 0.0;
+  std::string tracks_topic = msl::topics::kBallTracks.name;
+  std::string truth_topic = msl::topics::kBallTruth.name;
   msl::params::ParameterSet params("sim_report");
   params
       .declare("match_radius_m", &match_radius_m,
@@ -57,6 +60,15 @@ int main(int argc, char** argv) {
   params.declare("time_zero_ns", &time_zero_ns, "scenario time zero on the stamp clock [ns], as robot_sim")
       .range(0, 9.2e18);  // INT64_MAX is not a double
   params.declare("time_zero_delay_s", &time_zero_delay_s, "added to time_zero_ns [s]").range(0, 3600);
+  params.declare("tracks_topic", &tracks_topic, "the tracks judged (under node.namespace)");
+  params.declare("truth_topic", &truth_topic, "the ball's ground truth (under node.namespace)");
+  double frame_period_s = 0.0;
+  params
+      .declare(
+          "frame_period_s", &frame_period_s,
+          "count frames after the kick as camera periods of this length (fused tracks of several cameras); "
+          "0 = one per track message [s]")
+      .range(0, 1);
   msl::runtime::NodeOptions options;
   std::unique_ptr<msl::scene::SceneSimulator> scene;
   const auto finish = [&] {
@@ -67,13 +79,15 @@ int main(int argc, char** argv) {
   };
   if (auto code = msl::runtime::load_parameters(argc, argv, params, &options, finish)) return *code;
   msl::evaluation::FlightEvaluator evaluator(match_radius_m);  // outlive the node whose callbacks use them
+  evaluator.count_frames_by_period(msl::from_seconds(frame_period_s));
   const msl::TimeNs time_zero = time_zero_ns + msl::from_seconds(time_zero_delay_s);
   // Per ball: (image stamp, the ball among the candidates).
   std::vector<std::vector<std::pair<msl::TimeNs, bool>>> detections(scene ? scene->ball_count() : 0);
   msl::runtime::Node node(options);
   const auto on_signal = signals.on_signal([&node](int) { node.request_shutdown(); });
   node.create_subscription<msl_msgs::msg::BallStatePubSubType>(
-      msl::topics::kBallTruth, [&](const msl_msgs::msg::BallState& m, const msl::runtime::SampleMeta&) {
+      truth_topic, msl::topics::kBallTruth.qos,
+      [&](const msl_msgs::msg::BallState& m, const msl::runtime::SampleMeta&) {
         msl::evaluation::TruthSample s;
         s.stamp = msl::runtime::from_ros_time(m.header().stamp());
         s.position = {m.position().x(), m.position().y(), m.position().z()};
@@ -93,7 +107,8 @@ int main(int argc, char** argv) {
         });
   }
   node.create_subscription<msl_msgs::msg::BallTrackArrayPubSubType>(
-      msl::topics::kBallTracks, [&](const msl_msgs::msg::BallTrackArray& m, const msl::runtime::SampleMeta&) {
+      tracks_topic, msl::topics::kBallTracks.qos,
+      [&](const msl_msgs::msg::BallTrackArray& m, const msl::runtime::SampleMeta&) {
         std::vector<msl::evaluation::TrackSample> tracks;
         for (const auto& t : m.tracks()) {
           msl::evaluation::TrackSample s;
@@ -109,8 +124,8 @@ int main(int argc, char** argv) {
         node.diagnostics().increment("track_messages");
       });
   node.spin();
-  std::printf("sim_report: %llu /ball/tracks messages\n%s",
-              static_cast<unsigned long long>(evaluator.frames()), evaluator.report().c_str());
+  std::printf("sim_report: %llu %s messages\n%s", static_cast<unsigned long long>(evaluator.frames()),
+              tracks_topic.c_str(), evaluator.report().c_str());
   if (scene) {
     int n = 0;
     for (const auto& r : evaluator.results(true)) {

@@ -102,7 +102,14 @@ void FlightEvaluator::add_frame(TimeNs stamp, const std::vector<TrackSample>& tr
   for (std::size_t b = 0; b < balls_.size(); ++b) {
     auto& flights = balls_[b].flights;
     if (flights.empty() || !flights.back().open || stamp <= flights.back().result.kick) continue;
-    ++flights.back().frames;
+    Flight& f = flights.back();
+    if (frame_period_ > 0) {
+      // The camera frame nearest in time: the keeper's frame n and another robot's a few ms later are both n.
+      const double periods = static_cast<double>(stamp - f.result.kick) / static_cast<double>(frame_period_);
+      f.frames = std::max(1, static_cast<int>(std::lround(periods)));
+    } else {
+      ++f.frames;
+    }
     active.push_back({&flights.back(), truth_at(stamp, static_cast<int>(b))});
   }
   if (active.empty()) return;

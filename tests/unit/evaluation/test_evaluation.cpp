@@ -161,6 +161,43 @@ TEST(FlightEvaluator, ErrorsByFrameAndConfirmStamp) {
   EXPECT_NEAR((r.true_landing - true_landing()).norm(), 0.0, 0.05);
 }
 
+// GIVEN a team's fused tracks: two messages per camera frame (the second robot's 11 ms later), the track
+// confirmed 8 frames after the kick, its error shrinking by 1 cm per frame
+// WHEN frames are counted by camera period THEN frames_to_confirm and the errors at 10 and 20 frames are
+// those of one message per frame (counting messages would halve them).
+TEST(FlightEvaluator, FramesCountedByCameraPeriod) {
+  FlightEvaluator ev(1.0, kR);
+  ev.count_frames_by_period(from_seconds(1.0 / 30.0));
+  const auto truth = truth_200hz(2.0);
+  std::size_t next = 0;
+  int frames_after_kick = 0;
+  for (int k = 0; k < 60; ++k) {
+    if (frame_stamp(k) > kKick) ++frames_after_kick;
+    for (const TimeNs stamp : {frame_stamp(k), frame_stamp(k) + 11'000'000}) {
+      while (next < truth.size() && truth[next].stamp <= stamp + 5'000'000) {
+        const BallTruth& b = truth[next++];
+        ev.add_truth({b.stamp, b.position, b.velocity, ball_in_flight(b, kR)});
+      }
+      std::vector<TrackSample> tracks;
+      if (frames_after_kick >= 8) {
+        TrackSample s;
+        s.id = 4;
+        s.confirmed = true;
+        s.position = truth_at(stamp).position;
+        s.has_impact = true;
+        s.impact = true_landing() + Eigen::Vector2d(std::max(0.02, 0.3 - 0.01 * (frames_after_kick - 8)), 0);
+        tracks.push_back(s);
+      }
+      ev.add_frame(stamp, tracks);
+    }
+  }
+  const auto results = ev.results();
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results[0].frames_to_confirm, 8);
+  EXPECT_NEAR(*results[0].error_at_10_frames, 0.28, 1e-9);
+  EXPECT_NEAR(*results[0].error_at_20_frames, 0.18, 1e-9);
+}
+
 // GIVEN an hour of 50 Hz truth of a ball at rest (a looping deployment)
 // THEN the evaluator keeps only the last minute of it (its memory stays flat), still interpolates there, and
 // the table's clock still starts at the first sample.

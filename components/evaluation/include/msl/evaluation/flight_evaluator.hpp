@@ -70,6 +70,10 @@ class FlightEvaluator {
   /// Radius around the true ball within which a confirmed track counts as the ball's [m].
   explicit FlightEvaluator(double match_radius_m = 1.0, double ball_radius_m = 0.11)
       : match_radius_m_(match_radius_m), ball_radius_m_(ball_radius_m) {}
+  /// Frames after the kick counted as camera periods of this length (the nearest whole number, at least 1)
+  /// instead of messages: tracks fused from several cameras come once per camera frame, several per
+  /// period. 0 = messages.
+  void count_frames_by_period(TimeNs period) { frame_period_ = period; }
   /// The next truth sample of ball `ball` (0, 1, ...); older or repeated stamps are ignored.
   void add_truth(const TruthSample& s, int ball = 0);
   /// One frame of tracks, stamped with the image time.
@@ -108,6 +112,7 @@ class FlightEvaluator {
   static constexpr TimeNs kTruthKept = 60 * kNsPerSecond;  // tracks arrive within seconds of their truth
   double match_radius_m_;
   double ball_radius_m_;
+  TimeNs frame_period_ = 0;
   std::vector<Ball> balls_;
   std::vector<std::uint32_t> ball_tracks_;  // tracks that followed a ball (any ball)
   std::uint64_t frames_ = 0;
