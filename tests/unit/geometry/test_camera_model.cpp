@@ -57,7 +57,10 @@ TEST(CameraModel, UndistortMatchesOpenCvAndRoundTrips) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> u(0.0, 639.0), v(0.0, 479.0);
   std::vector<cv::Point2d> px;
-  for (int i = 0; i < 300; ++i) px.emplace_back(u(rng), v(rng));
+  for (int i = 0; i < 300; ++i) {
+    const double y = v(rng), x = u(rng);  // gcc's order of the arguments, the same under every compiler
+    px.emplace_back(x, y);
+  }
   std::vector<cv::Point2d> ref;
   cv::undistortPoints(px, ref, k_mat(cam), d_mat(cam), cv::noArray(), cv::noArray(),
                       cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-14));

@@ -34,7 +34,10 @@ sim::RobotMotion side_robot() {
 // Cd 0.28, or drawn from the estimator's prior (0.3 +- 0.1, within the footballs' 0.15-0.5).
 sim::Kick lob(std::mt19937& rng, bool cd_from_prior) {
   std::uniform_real_distribution<double> speed(8.6, 9.5), el(30.0, 42.0), lx(-7.5, -6.0), ly(-0.5, 1.0);
-  sim::Kick k = sim::make_lob(speed(rng), el(rng), Eigen::Vector2d(lx(rng), ly(rng)), 0.1);
+  // One draw per statement: the order of a call's arguments is the compiler's (gcc: last first, clang:
+  // first first). This is gcc's, which the figures below were measured with.
+  const double y = ly(rng), x = lx(rng), elevation = el(rng), v = speed(rng);
+  sim::Kick k = sim::make_lob(v, elevation, Eigen::Vector2d(x, y), 0.1);
   k.model = te::MotionModelType::kDrag;
   k.physics.drag_coefficient = 0.28;
   if (cd_from_prior) {
@@ -274,8 +277,7 @@ TEST(TeamFusion, TwoRobotsBeatOneEarlyInTheFlight) {
   EXPECT_EQ(team.tracked5, team.runs);
   EXPECT_LE(keeper.tracked5, team.runs / 2);
   EXPECT_EQ(team.tracked10, team.runs);
-  // The limits leave room for the compilers: the fits' floating point differs between builds, and a few
-  // lobs dominate each RMS (the sanitizer build: 0.243 / 0.055 m, the keeper alone 1.056 m / 0.485 m).
+  // A few lobs dominate each RMS: the limits are issue 16's, with room at 5 and 10 frames.
   EXPECT_LE(team.rms5, 0.30);
   EXPECT_LE(team.rms10, 0.075);
   EXPECT_LE(team.rms_last, 0.02);

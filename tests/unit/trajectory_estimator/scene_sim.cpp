@@ -72,7 +72,9 @@ Kick make_lob(double speed, double elevation_deg, const Eigen::Vector2d& landing
 
 Kick random_lob(std::mt19937& rng) {
   std::uniform_real_distribution<double> speed(8.6, 9.5), el(17.0, 46.0), lx(-7.5, -6.0), ly(-0.5, 1.0);
-  return make_lob(speed(rng), el(rng), Eigen::Vector2d(lx(rng), ly(rng)));
+  // One draw per statement (a call's argument order is the compiler's): gcc's order, last first.
+  const double y = ly(rng), x = lx(rng), elevation = el(rng), v = speed(rng);
+  return make_lob(v, elevation, Eigen::Vector2d(x, y));
 }
 
 std::optional<BallCandidate> render(const Eigen::Vector3d& ball_world, const geometry::Pose3& T_wc,

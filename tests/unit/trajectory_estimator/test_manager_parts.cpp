@@ -28,7 +28,10 @@ constexpr double kSigma = 0.1;
 std::vector<Eigen::Vector3d> audience(int n, std::mt19937& rng) {
   std::uniform_real_distribution<double> y(-6.0, 6.0), z(0.8, 3.0);
   std::vector<Eigen::Vector3d> out;
-  for (int i = 0; i < n; ++i) out.emplace_back(14.0, y(rng), z(rng));
+  for (int i = 0; i < n; ++i) {
+    const double zi = z(rng), yi = y(rng);  // gcc's order of the arguments, the same under every compiler
+    out.emplace_back(14.0, yi, zi);
+  }
   return out;
 }
 
