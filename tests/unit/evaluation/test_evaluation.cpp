@@ -115,34 +115,44 @@ TEST(NisStats, Chi2BoundsAndSummary) {
   EXPECT_EQ(nis_stats({}).count, 0u);
 }
 
-TEST(FlightEvaluator, ErrorsByFrameAndConfirmStamp) {
-  // GIVEN a flight and a track confirmed at the 8th frame after the kick whose impact error shrinks by 1 cm
-  // per frame from 0.3 m.
-  FlightEvaluator ev(1.0, kR);
+// A flight and a track confirmed at the 8th frame after the kick whose impact error shrinks by 1 cm per frame
+// from 0.3 m, fed to ev at 30 fps; with two messages per frame the second comes 11 ms after the first (a
+// second robot's camera fused). Returns the stamp of the first confirmed frame.
+TimeNs feed_shrinking_track(FlightEvaluator* ev, int messages_per_frame) {
   const auto truth = truth_200hz(2.0);
   std::size_t next = 0;
   int frames_after_kick = 0;
   TimeNs confirmed = 0;
   for (int k = 0; k < 60; ++k) {
-    const TimeNs stamp = frame_stamp(k);
-    while (next < truth.size() && truth[next].stamp <= stamp + 5'000'000) {
-      const BallTruth& b = truth[next++];
-      ev.add_truth({b.stamp, b.position, b.velocity, ball_in_flight(b, kR)});
+    if (frame_stamp(k) > kKick) ++frames_after_kick;  // frames after the kick, as FlightEvaluator counts
+    for (int m = 0; m < messages_per_frame; ++m) {
+      const TimeNs stamp = frame_stamp(k) + m * 11'000'000;
+      while (next < truth.size() && truth[next].stamp <= stamp + 5'000'000) {
+        const BallTruth& b = truth[next++];
+        ev->add_truth({b.stamp, b.position, b.velocity, ball_in_flight(b, kR)});
+      }
+      std::vector<TrackSample> tracks;
+      if (frames_after_kick >= 8) {
+        if (!confirmed) confirmed = stamp;
+        TrackSample s;
+        s.id = 4;
+        s.confirmed = true;
+        s.position = truth_at(stamp).position;
+        s.has_impact = true;
+        s.impact = true_landing() + Eigen::Vector2d(std::max(0.02, 0.3 - 0.01 * (frames_after_kick - 8)), 0);
+        tracks.push_back(s);
+      }
+      ev->add_frame(stamp, tracks);
     }
-    std::vector<TrackSample> tracks;
-    if (stamp > kKick) ++frames_after_kick;  // frames after the kick, as FlightEvaluator counts
-    if (frames_after_kick >= 8) {
-      if (!confirmed) confirmed = stamp;
-      TrackSample s;
-      s.id = 4;
-      s.confirmed = true;
-      s.position = truth_at(stamp).position;
-      s.has_impact = true;
-      s.impact = true_landing() + Eigen::Vector2d(std::max(0.02, 0.3 - 0.01 * (frames_after_kick - 8)), 0);
-      tracks.push_back(s);
-    }
-    ev.add_frame(stamp, tracks);
   }
+  return confirmed;
+}
+
+TEST(FlightEvaluator, ErrorsByFrameAndConfirmStamp) {
+  // GIVEN a flight and a track confirmed at the 8th frame after the kick whose impact error shrinks by 1 cm
+  // per frame from 0.3 m.
+  FlightEvaluator ev(1.0, kR);
+  const TimeNs confirmed = feed_shrinking_track(&ev, 1);
   // WHEN the flight has landed THEN the errors are those of frames 10, 20 and the last before impact.
   const auto results = ev.results();
   ASSERT_EQ(results.size(), 1u);
@@ -164,38 +174,19 @@ TEST(FlightEvaluator, ErrorsByFrameAndConfirmStamp) {
 // GIVEN a team's fused tracks: two messages per camera frame (the second robot's 11 ms later), the track
 // confirmed 8 frames after the kick, its error shrinking by 1 cm per frame
 // WHEN frames are counted by camera period THEN frames_to_confirm and the errors at 10 and 20 frames are
-// those of one message per frame (counting messages would halve them).
+// those of one message per frame; counted by message they are not.
 TEST(FlightEvaluator, FramesCountedByCameraPeriod) {
   FlightEvaluator ev(1.0, kR);
   ev.count_frames_by_period(from_seconds(1.0 / 30.0));
-  const auto truth = truth_200hz(2.0);
-  std::size_t next = 0;
-  int frames_after_kick = 0;
-  for (int k = 0; k < 60; ++k) {
-    if (frame_stamp(k) > kKick) ++frames_after_kick;
-    for (const TimeNs stamp : {frame_stamp(k), frame_stamp(k) + 11'000'000}) {
-      while (next < truth.size() && truth[next].stamp <= stamp + 5'000'000) {
-        const BallTruth& b = truth[next++];
-        ev.add_truth({b.stamp, b.position, b.velocity, ball_in_flight(b, kR)});
-      }
-      std::vector<TrackSample> tracks;
-      if (frames_after_kick >= 8) {
-        TrackSample s;
-        s.id = 4;
-        s.confirmed = true;
-        s.position = truth_at(stamp).position;
-        s.has_impact = true;
-        s.impact = true_landing() + Eigen::Vector2d(std::max(0.02, 0.3 - 0.01 * (frames_after_kick - 8)), 0);
-        tracks.push_back(s);
-      }
-      ev.add_frame(stamp, tracks);
-    }
-  }
+  feed_shrinking_track(&ev, 2);
   const auto results = ev.results();
   ASSERT_EQ(results.size(), 1u);
   EXPECT_EQ(results[0].frames_to_confirm, 8);
   EXPECT_NEAR(*results[0].error_at_10_frames, 0.28, 1e-9);
   EXPECT_NEAR(*results[0].error_at_20_frames, 0.18, 1e-9);
+  FlightEvaluator by_message(1.0, kR);
+  feed_shrinking_track(&by_message, 2);
+  EXPECT_GT(by_message.results().at(0).frames_to_confirm, 8);
 }
 
 // GIVEN an hour of 50 Hz truth of a ball at rest (a looping deployment)
