@@ -116,10 +116,12 @@ TEST(NodeRecreate, ARespawnedNodeRecreatesWhenAMatchedWriterSendsItNothing) {
     reader.create_subscription<msl_msgs::msg::BallStatePubSubType>(
         "/test/respawn", reliable, [](const msl_msgs::msg::BallState&, const msl::runtime::SampleMeta&) {});
     const auto recreations = [&] { return reader.diagnostics().counter("dds_participant_recreations"); };
+    // The respawned reader re-creates 1 s after it matched, and matching can take seconds on a loaded
+    // machine (two sanitizer tests at once): it gets 10 s, and ends the wait as soon as it re-creates.
     const auto start = std::chrono::steady_clock::now();
-    spin_until(writer, reader, [&] {
-      return recreations() > 0 || std::chrono::steady_clock::now() - start > std::chrono::seconds(3);
-    });
+    const auto window = std::chrono::seconds(respawned ? 10 : 3);
+    spin_until(writer, reader,
+               [&] { return recreations() > 0 || std::chrono::steady_clock::now() - start > window; });
     EXPECT_EQ(recreations(), respawned ? 1u : 0u) << (respawned ? "respawned" : "first start");
   }
 }
