@@ -127,6 +127,13 @@ void FlightEvaluator::add_frame(TimeNs stamp, const std::vector<TrackSample>& tr
       f.result.confirmed_stamp = stamp;
       ball_tracks_.push_back(t.id);
       known_ball = true;
+      // A track confirmed before it came within the radius (one camera's range from the radius is poor at
+      // first) was this ball's all along, not a false track of any flight.
+      for (Ball& ball : balls_)
+        for (Flight& other : ball.flights) {
+          auto& ids = other.result.false_tracks;
+          ids.erase(std::remove(ids.begin(), ids.end(), t.id), ids.end());
+        }
     }
     for (Active& a : active) {
       Flight& f = *a.flight;

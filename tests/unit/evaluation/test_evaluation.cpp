@@ -189,6 +189,38 @@ TEST(FlightEvaluator, FramesCountedByCameraPeriod) {
   EXPECT_GT(by_message.results().at(0).frames_to_confirm, 8);
 }
 
+// GIVEN a track confirmed 1.5 m off the ball (one camera's first range from the radius) that comes within the
+// match radius two frames later THEN it is the flight's track from then on and no false track.
+TEST(FlightEvaluator, ATrackThatComesCloseLaterIsNotFalse) {
+  FlightEvaluator ev(1.0, kR);
+  const auto truth = truth_200hz(2.0);
+  std::size_t next = 0;
+  int frames_after_kick = 0;
+  for (int k = 0; k < 60; ++k) {
+    const TimeNs stamp = frame_stamp(k);
+    while (next < truth.size() && truth[next].stamp <= stamp + 5'000'000) {
+      const BallTruth& b = truth[next++];
+      ev.add_truth({b.stamp, b.position, b.velocity, ball_in_flight(b, kR)});
+    }
+    if (stamp > kKick) ++frames_after_kick;
+    std::vector<TrackSample> tracks;
+    if (frames_after_kick >= 4) {
+      TrackSample s;
+      s.id = 9;
+      s.confirmed = true;
+      s.position = truth_at(stamp).position + Eigen::Vector3d(frames_after_kick < 6 ? 1.5 : 0.1, 0, 0);
+      tracks.push_back(s);
+    }
+    ev.add_frame(stamp, tracks);
+  }
+  const auto results = ev.results();
+  ASSERT_EQ(results.size(), 1u);
+  ASSERT_TRUE(results[0].track_id);
+  EXPECT_EQ(*results[0].track_id, 9u);
+  EXPECT_EQ(results[0].frames_to_confirm, 6);
+  EXPECT_TRUE(results[0].false_tracks.empty());
+}
+
 // GIVEN an hour of 50 Hz truth of a ball at rest (a looping deployment)
 // THEN the evaluator keeps only the last minute of it (its memory stays flat), still interpolates there, and
 // the table's clock still starts at the first sample.

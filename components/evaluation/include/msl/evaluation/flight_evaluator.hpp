@@ -47,7 +47,7 @@ struct FlightResult {
       error_at_10_frames;  ///< landing-point error [m] of the prediction 10 frames after the kick
   std::optional<double> error_at_20_frames;
   std::optional<double> error_last_frame;   ///< of the last prediction before the true impact
-  std::vector<std::uint32_t> false_tracks;  ///< other tracks confirmed during the flight
+  std::vector<std::uint32_t> false_tracks;  ///< other tracks confirmed during the flight, following no ball
   TimeNs confirmed_stamp = 0;               ///< image stamp of the track's first confirmed update (0: none)
   /// Landing-point error [m] of every prediction of the track, against frames since the kick (the same
   /// counting as frames_to_confirm); filled when the flight lands.
