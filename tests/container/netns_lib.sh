@@ -72,18 +72,25 @@ netns_bridge() {
   ip -n "$NS_BRIDGE_NS" link set br0 up
 }
 
-# netns_add ROLE INDEX: namespace $NS_PREFIX-ROLE with eth0 = 10.77.D.(10+INDEX)/24, its peer "v-ROLE" a port of
-# br0; lo up; multicast route (Fast DDS discovery: 239.255.0.1) on eth0.
+# netns_add ROLE INDEX [VIA_NS]: namespace $NS_PREFIX-ROLE with eth0 = 10.77.D.(10+INDEX)/24, its peer "v-ROLE" a
+# port of br0 (with VIA_NS: its peer "rel0" in VIA_NS, up and on no bridge, for a relay to carry on); lo up;
+# multicast route (Fast DDS discovery: 239.255.0.1) on eth0.
 netns_add() {
-  local role=$1 index=$2 ns="${NS_PREFIX}-$1"
+  local role=$1 index=$2 via=${3:-} ns="${NS_PREFIX}-$1"
   ip netns add "$ns"
   NS_LIST+=("$ns")
-  ip -n "$NS_BRIDGE_NS" link add "v-$role" type veth peer name eth0 netns "$ns"
-  ip -n "$NS_BRIDGE_NS" link set "v-$role" master br0 up
+  if [ -n "$via" ]; then
+    ip -n "$via" link add rel0 type veth peer name eth0 netns "$ns"
+    ip -n "$via" link set rel0 up
+  else
+    ip -n "$NS_BRIDGE_NS" link add "v-$role" type veth peer name eth0 netns "$ns"
+    ip -n "$NS_BRIDGE_NS" link set "v-$role" master br0 up
+  fi
   ip -n "$ns" link set lo up
   ip -n "$ns" link set eth0 multicast on up
   ip -n "$ns" addr add "${NS_SUBNET}.$((10 + index))/24" dev eth0
   ip -n "$ns" route add 224.0.0.0/4 dev eth0
+  [ -z "$via" ] || return 0
   # A static forwarding entry: when the cable is pulled (port down) the bridge keeps knowing where this MAC is
   # and drops frames for it, instead of forgetting it and flooding every other port with the images sent to it.
   local mac

@@ -26,20 +26,13 @@ netns_bridge
 netns_add r1 1
 netns_add team 3
 # Robot 2: eth0 -- [rel0 relay rel1] -- bridge. The relay's namespace has no address: it only copies frames.
-r2="${NS_PREFIX}-r2" lnk="${NS_PREFIX}-lnk"
-ip netns add "$r2"
-NS_LIST+=("$r2")
+lnk="${NS_PREFIX}-lnk"
 ip netns add "$lnk"
 NS_LIST+=("$lnk")
-ip -n "$lnk" link add rel0 type veth peer name eth0 netns "$r2"
+netns_add r2 2 "$lnk"
 ip -n "$NS_BRIDGE_NS" link add v-lnk type veth peer name rel1 netns "$lnk"
 ip -n "$NS_BRIDGE_NS" link set v-lnk master br0 up
-ip -n "$lnk" link set rel0 up
 ip -n "$lnk" link set rel1 up
-ip -n "$r2" link set lo up
-ip -n "$r2" link set eth0 multicast on up
-ip -n "$r2" addr add "${NS_SUBNET}.12/24" dev eth0
-ip -n "$r2" route add 224.0.0.0/4 dev eth0
 # run_team CUT_AT_S ("" = no cut): the whole team, judged as said above.
 run_team() {
   local cut_at=$1 label="lossy link" i rc

@@ -41,7 +41,7 @@ std::optional<LandingCrlb> landing_crlb(const std::vector<CrlbFrame>& frames,
   std::vector<int> bias_column(robot_pose_covariance.size(), -1);
   int n_all = np;
   for (std::size_t r = 0; r < robot_pose_covariance.size(); ++r) {
-    if (robot_pose_covariance[r].allFinite() && robot_pose_covariance[r].trace() > 0.0) {
+    if (te::PoseBias{static_cast<int>(r), robot_pose_covariance[r]}.active()) {
       bias_column[r] = n_all;
       n_all += 3;
     }

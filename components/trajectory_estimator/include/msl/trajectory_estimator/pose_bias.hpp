@@ -36,7 +36,6 @@ Eigen::Matrix3d pose_bias_jacobian(const Eigen::Vector3d& p_world, const Eigen::
 class PoseBiasTerms {
  public:
   bool empty() const { return sources_.empty(); }
-  std::size_t size() const { return sources_.size(); }
   bool has(int source) const { return column(source) >= 0; }
   /// S Sigma S^T, the covariance the pose errors add to the estimate.
   Matrix7d covariance() const;
@@ -52,7 +51,6 @@ class PoseBiasTerms {
   /// From a joint fit: the sources, their estimate (3 each), covariance, and S.
   void set(std::vector<int> sources, const Eigen::VectorXd& estimate, const Eigen::MatrixXd& covariance,
            const Eigen::Matrix<double, 7, Eigen::Dynamic>& sensitivity);
-  const Eigen::Matrix<double, 7, Eigen::Dynamic>& sensitivity() const { return s_; }
 
  private:
   int column(int source) const;
