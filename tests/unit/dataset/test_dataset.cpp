@@ -1,5 +1,5 @@
 // The one DATASET.md reader/writer: lines read back as written (exact ns stamps, doubles round-trip), errors
-// with file:line, optional streams, the foreign datasets as they are, and the track CSV.
+// with file:line, optional streams, the foreign datasets as they are, a team's team.yaml, and the track CSV.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +9,7 @@
 #include <functional>
 
 #include "msl/dataset/dataset.hpp"
+#include "msl/dataset/team.hpp"
 #include "msl/dataset/track_csv.hpp"
 
 namespace ds = msl::dataset;
@@ -136,4 +137,51 @@ TEST(TrackCsv, HeaderAndRowHaveTheSameColumnsAndPhaseNamesFollowTheMessageCodes)
   EXPECT_STREQ(ds::track_phase_name(0), "tentative");
   EXPECT_STREQ(ds::track_phase_name(1), "ml");
   EXPECT_STREQ(ds::track_phase_name(3), "lost");
+}
+
+TEST(TeamDataset, TeamYamlReadsBackAndAFolderWithoutItIsATeamOfOne) {
+  const fs::path d = fs::temp_directory_path() / "msl_team_layout";
+  fs::remove_all(d);
+  fs::create_directories(d / "robot1");
+  fs::create_directories(d / "robot2");
+  ds::write_team_yaml(d.string(), {{"robot1", "", 0}, {"robot2", "", -3000000}}, "a test");
+  const ds::TeamLayout team = ds::read_team(d.string());
+  EXPECT_TRUE(team.team);
+  ASSERT_EQ(team.robots.size(), 2u);
+  EXPECT_EQ(team.robots[0].name, "robot1");
+  EXPECT_EQ(team.robots[0].clock_offset_ns, 0);
+  EXPECT_EQ(team.robots[1].clock_offset_ns, -3000000);
+  EXPECT_EQ(fs::path(team.robots[1].root), d / "robot2");
+  EXPECT_EQ(team.truth_root, d.string());
+
+  const ds::TeamLayout one = ds::read_team((d / "robot1").string());
+  EXPECT_FALSE(one.team);
+  ASSERT_EQ(one.robots.size(), 1u);
+  EXPECT_EQ(one.robots[0].name, "robot1");
+  EXPECT_EQ(one.truth_root, (d / "robot1").string());
+  fs::remove_all(d);
+}
+
+TEST(TeamDataset, BadTeamYamlIsNamedWithTheKey) {
+  const fs::path d = fs::temp_directory_path() / "msl_team_bad";
+  fs::remove_all(d);
+  fs::create_directories(d / "robot1");
+  const auto error = [&](const std::string& yaml) {
+    std::ofstream(d / "team.yaml") << yaml;
+    return error_of([&] { ds::read_team(d.string()); });
+  };
+  const auto has = [](const std::string& e, const std::string& part) {
+    return e.find(part) != std::string::npos && e.find("team.yaml") != std::string::npos;
+  };
+  EXPECT_TRUE(has(error("robots: [robot1]\nrobot: x\n"), "unknown key 'robot'"));
+  EXPECT_TRUE(has(error("robots: []\n"), "key 'robots'"));
+  EXPECT_TRUE(has(error("clock_offset_ns: {}\n"), "key 'robots'"));
+  EXPECT_TRUE(has(error("robots: [robot1, robot2]\n"), "no folder"));
+  EXPECT_TRUE(has(error("robots: [robot1, robot1]\n"), "listed twice"));
+  EXPECT_TRUE(has(error("robots: [../robot1]\n"), "not a folder name"));
+  EXPECT_TRUE(has(error("robots: [robot1]\nclock_offset_ns: {robot9: 5}\n"), "not in robots"));
+  EXPECT_TRUE(has(error("robots: [robot1]\nclock_offset_ns: {robot1: 2.5e6}\n"), "expected an integer"));
+  EXPECT_TRUE(has(error("robots: [robot1\n"), "team.yaml:"));
+  EXPECT_EQ(error("robots: [robot1]\nclock_offset_ns: {robot1: 2500000}\n"), "");
+  fs::remove_all(d);
 }
