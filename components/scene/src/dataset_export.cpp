@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "msl/dataset/dataset.hpp"
+#include "msl/dataset/team.hpp"
 #include "msl/scene/renderer.hpp"
 #include "msl/scene/robot_of_scenario.hpp"
 
@@ -31,13 +32,13 @@ std::ofstream open_out(const fs::path& p) {
 }  // namespace
 
 ExportSummary export_dataset(const SceneSimulator& sim, const std::string& out_dir, double duration_s,
-                             TimeNs time_zero_ns) {
+                             TimeNs time_zero_ns, bool ball_truth) {
   const Scenario& sc = sim.scenario();
   if (duration_s <= 0) duration_s = sc.duration_s;
   const fs::path root(out_dir);
   for (const char* sub : {"cam0/data", "imu0", "joints0", "robot0"}) fs::create_directories(root / sub);
-  for (int i = 0; i < sim.ball_count(); ++i)
-    fs::create_directories((root / dataset::ball_truth_file(i)).parent_path());
+  const int balls = ball_truth ? sim.ball_count() : 0;
+  for (int i = 0; i < balls; ++i) fs::create_directories((root / dataset::ball_truth_file(i)).parent_path());
   ExportSummary summary;
 
   // Camera.
@@ -70,7 +71,7 @@ ExportSummary export_dataset(const SceneSimulator& sim, const std::string& out_d
   auto joints_csv = open_out(root / dataset::kJoints);
   joints_csv << dataset::joints_header() << "\n";
   std::vector<std::ofstream> ball_csv;
-  for (int i = 0; i < sim.ball_count(); ++i) {
+  for (int i = 0; i < balls; ++i) {
     ball_csv.push_back(open_out(root / dataset::ball_truth_file(i)));
     ball_csv.back() << dataset::kBallTruthHeader << "\n";
   }
@@ -92,7 +93,7 @@ ExportSummary export_dataset(const SceneSimulator& sim, const std::string& out_d
     const RobotTruth r = sim.robot(t);
     joints_csv << dataset::joint_line({stamp, r.left_wheel_rad, r.right_wheel_rad, r.kicker_rad}) << "\n";
     robot_csv << dataset::robot_line({stamp, r.pose.x_m, r.pose.y_m, r.pose.theta_rad}) << "\n";
-    for (int j = 0; j < sim.ball_count(); ++j) {
+    for (int j = 0; j < balls; ++j) {
       const BallState b = sim.ball(t, j);
       ball_csv[static_cast<std::size_t>(j)] << dataset::ball_line({stamp, b.position_m, b.velocity_mps})
                                             << "\n";
@@ -109,6 +110,67 @@ ExportSummary export_dataset(const SceneSimulator& sim, const std::string& out_d
     throw std::runtime_error(e.what());
   }
   return summary;
+}
+
+std::vector<ExportSummary> export_team_dataset(const std::vector<TeamExportRobot>& robots,
+                                               const std::string& out_dir, double duration_s,
+                                               TimeNs time_zero_ns) {
+  if (robots.empty()) throw std::runtime_error("a team export needs at least one robot");
+  const SceneSimulator& first = *robots.front().sim;
+  if (duration_s <= 0) duration_s = first.scenario().duration_s;
+  const double dt = 1.0 / first.scenario().imu.rate_hz;
+  const auto samples = static_cast<std::size_t>(std::floor(duration_s * first.scenario().imu.rate_hz + 1e-9));
+  // The truth is written once: every robot must see the same balls, on the same kicks.
+  for (const TeamExportRobot& r : robots) {
+    if (r.sim->ball_count() != first.ball_count())
+      throw std::runtime_error("scenario " + r.sim->scenario().name + " flies " +
+                               std::to_string(r.sim->ball_count()) + " balls, " + first.scenario().name +
+                               " " + std::to_string(first.ball_count()) +
+                               ": a team's robots must see the same balls (extends)");
+    for (std::size_t i = 0; i < samples; ++i) {
+      const TimeNs t = from_seconds(static_cast<double>(i) * dt);
+      for (int j = 0; j < first.ball_count(); ++j) {
+        if ((r.sim->ball(t, j).position_m - first.ball(t, j).position_m).norm() > 1e-9) {
+          std::ostringstream what;
+          what << "scenario " << r.sim->scenario().name << "'s ball " << j << " is not "
+               << first.scenario().name << "'s at " << to_seconds(t)
+               << " s: a team's robots must see the same balls (extends)";
+          throw std::runtime_error(what.str());
+        }
+      }
+    }
+  }
+  const fs::path root(out_dir);
+  std::vector<dataset::TeamRobot> layout;
+  std::vector<ExportSummary> out;
+  for (const TeamExportRobot& r : robots) {
+    out.push_back(export_dataset(*r.sim, (root / r.name).string(), duration_s,
+                                 time_zero_ns + r.clock_offset_ns, false));
+    layout.push_back({r.name, (root / r.name).string(), r.clock_offset_ns});
+  }
+  try {
+    dataset::write_team_yaml(out_dir, layout, "team of synthetic scenarios (msl_scene_export --team)");
+  } catch (const dataset::DatasetError& e) {
+    throw std::runtime_error(e.what());
+  }
+  std::vector<std::ofstream> ball_csv;
+  for (int j = 0; j < first.ball_count(); ++j) {
+    fs::create_directories((root / dataset::ball_truth_file(j)).parent_path());
+    ball_csv.push_back(open_out(root / dataset::ball_truth_file(j)));
+    ball_csv.back() << dataset::kBallTruthHeader << "\n";
+  }
+  for (std::size_t i = 0; i < samples; ++i) {
+    const TimeNs t = from_seconds(static_cast<double>(i) * dt);
+    for (int j = 0; j < first.ball_count(); ++j) {
+      const BallState b = first.ball(t, j);
+      ball_csv[static_cast<std::size_t>(j)]
+          << dataset::ball_line({time_zero_ns + t, b.position_m, b.velocity_mps}) << "\n";
+    }
+  }
+  for (int j = 0; j < first.ball_count(); ++j)
+    if (!ball_csv[static_cast<std::size_t>(j)].flush())
+      throw std::runtime_error("cannot write " + (root / dataset::ball_truth_file(j)).string());
+  return out;
 }
 
 }  // namespace msl::scene

@@ -208,6 +208,41 @@ TEST(DatasetExport, WritesTheDatasetLayout) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Scene, TeamExportWritesEachRobotOnItsClockAndTheBallOnceAndRefusesDifferentBalls) {
+  const sc::SceneSimulator keeper(sc::load_scenario(scenario_path("keeper_lob")));
+  const sc::SceneSimulator side(sc::load_scenario(scenario_path("keeper_lob_side")));
+  const auto dir = std::filesystem::temp_directory_path() / "msl_scene_team_export_test";
+  std::filesystem::remove_all(dir);
+  const auto s = sc::export_team_dataset({{"robot1", &keeper, 0}, {"robot2", &side, 2'000'000}}, dir.string(),
+                                         0.1, 1'000'000'000);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[1].frames, 3u);
+  for (const char* f :
+       {"team.yaml", "ball0/data.csv", "robot1/cam0/data.csv", "robot2/robot.yaml", "robot2/robot0/data.csv"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  EXPECT_FALSE(std::filesystem::exists(dir / "robot1/ball0"));
+  std::ifstream csv(dir / "robot2/cam0/data.csv");
+  std::string header, first;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  EXPECT_EQ(first, "1002000000,1002000000.png");  // the robot's clock: team time + its offset
+  std::ifstream team(dir / "team.yaml");
+  const std::string yaml((std::istreambuf_iterator<char>(team)), std::istreambuf_iterator<char>());
+  EXPECT_NE(yaml.find("robots: [robot1, robot2]"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("robot2: 2000000"), std::string::npos) << yaml;
+  std::filesystem::remove_all(dir);
+
+  // Another kick is not the same ball: one truth at the top would be wrong for one of them.
+  const sc::SceneSimulator other(sc::load_scenario(scenario_path("high_lob_far")));
+  try {
+    sc::export_team_dataset({{"robot1", &keeper, 0}, {"robot2", &other, 0}}, dir.string(), 0.5);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("same balls"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Scene, TwoBallsInFlightRenderedAndExported) {
   // GIVEN the shipped two-ball scenario.
   const sc::SceneSimulator sim(sc::load_scenario(scenario_path("two_balls")));
