@@ -6,7 +6,7 @@ target_compile_features(msl_team_estimator_core PUBLIC cxx_std_17)
 
 if(MSL_WITH_DDS)
   # The node reuses the trajectory estimator node's parameter keys and message conversions.
-  add_executable(msl_team_estimator node/main.cpp node/team_node.cpp
+  add_executable(msl_team_estimator node/main.cpp node/team_node.cpp node/team_params.cpp
                  ${CMAKE_SOURCE_DIR}/components/trajectory_estimator/node/estimator_params.cpp
                  ${CMAKE_SOURCE_DIR}/components/trajectory_estimator/node/track_messages.cpp)
   target_include_directories(msl_team_estimator PRIVATE ${CMAKE_SOURCE_DIR}/components/trajectory_estimator/node)

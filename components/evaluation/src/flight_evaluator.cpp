@@ -6,11 +6,21 @@
 
 namespace msl::evaluation {
 
-int first_detection_frame(const std::vector<std::pair<TimeNs, bool>>& frames, const FlightResult& flight) {
+namespace {
+
+int periods_since(TimeNs kick, TimeNs stamp, TimeNs period) {
+  return std::max(
+      1, static_cast<int>(std::lround(static_cast<double>(stamp - kick) / static_cast<double>(period))));
+}
+
+}  // namespace
+
+int first_detection_frame(const std::vector<std::pair<TimeNs, bool>>& frames, const FlightResult& flight,
+                          TimeNs frame_period) {
   int n = 0;
   for (const auto& [stamp, detected] : frames) {
     if (stamp <= flight.kick) continue;
-    ++n;
+    n = frame_period > 0 ? periods_since(flight.kick, stamp, frame_period) : n + 1;
     if (flight.landing != 0 && stamp > flight.landing) break;
     if (detected) return n;
   }
@@ -103,13 +113,8 @@ void FlightEvaluator::add_frame(TimeNs stamp, const std::vector<TrackSample>& tr
     auto& flights = balls_[b].flights;
     if (flights.empty() || !flights.back().open || stamp <= flights.back().result.kick) continue;
     Flight& f = flights.back();
-    if (frame_period_ > 0) {
-      // The camera frame nearest in time: the keeper's frame n and another robot's a few ms later are both n.
-      const double periods = static_cast<double>(stamp - f.result.kick) / static_cast<double>(frame_period_);
-      f.frames = std::max(1, static_cast<int>(std::lround(periods)));
-    } else {
-      ++f.frames;
-    }
+    // The camera frame nearest in time: the keeper's frame n and another robot's a few ms later are both n.
+    f.frames = frame_period_ > 0 ? periods_since(f.result.kick, stamp, frame_period_) : f.frames + 1;
     active.push_back({&flights.back(), truth_at(stamp, static_cast<int>(b))});
   }
   if (active.empty()) return;

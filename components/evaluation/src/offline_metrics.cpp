@@ -94,11 +94,12 @@ NisStats nis_stats(std::vector<double> values, double dof) {
   return s;
 }
 
-Metrics compute_metrics(const RunResult& run, double match_radius_m) {
+Metrics compute_metrics(const RunResult& run, double match_radius_m, TimeNs frame_period) {
   Metrics m;
   m.match_radius_m = match_radius_m;
   m.has_truth = !run.ball_truth.empty();
   FlightEvaluator evaluator(match_radius_m, run.ball_radius_m);
+  evaluator.count_frames_by_period(frame_period);
   const auto truths = ball_truths(run);
   std::vector<std::size_t> next_truth(truths.size(), 0);
   const auto add_truth_through = [&](TimeNs stamp) {
@@ -174,7 +175,7 @@ Metrics compute_metrics(const RunResult& run, double match_radius_m) {
     FlightMetrics fm;
     fm.result = r;
     fm.first_detection_frame =
-        first_detection_frame(processed_frames.at(static_cast<std::size_t>(r.ball)), r);
+        first_detection_frame(processed_frames.at(static_cast<std::size_t>(r.ball)), r, frame_period);
     if (r.track_id && fm.first_detection_frame > 0)
       fm.frames_from_detection = r.frames_to_confirm - fm.first_detection_frame + 1;
     m.flights.push_back(fm);

@@ -147,10 +147,13 @@ RunResult run_dataset(const std::string& root, const OfflineConfig& config) {
   RunResult run;
   run.info = load_dataset_info(root);
   run.ball_radius_m = config.estimator.physics.ball_radius_m;
-  const fs::path dir(root);
-  run.ball_truth = load_ball_truth(root);
-  for (int b = 1; b < dataset::ball_truth_count(root); ++b)
-    run.other_ball_truth.push_back(load_ball_truth(root, b));
+  const std::string truth_root = config.ball_truth_root.empty() ? root : config.ball_truth_root;
+  run.ball_truth = load_ball_truth(truth_root);
+  for (int b = 1; b < dataset::ball_truth_count(truth_root); ++b)
+    run.other_ball_truth.push_back(load_ball_truth(truth_root, b));
+  for (BallTruth& b : run.ball_truth) b.stamp += config.ball_truth_offset_ns;
+  for (auto& truth : run.other_ball_truth)
+    for (BallTruth& b : truth) b.stamp += config.ball_truth_offset_ns;
   run.robot_truth = load_robot_truth(root);
 
   robot_sim::RobotDataset sensors;
@@ -225,11 +228,12 @@ RunResult run_dataset(const std::string& root, const OfflineConfig& config) {
     candidates.reserve(det.candidates.size());
     for (const auto& c : det.candidates) {
       candidates.push_back({c.u, c.v, c.radius, c.centre_sigma, c.radius_sigma, c.score});
-      rec.candidates.push_back({c.u, c.v, c.radius, c.score, false});
+      rec.candidates.push_back({c.u, c.v, c.radius, c.score, false, -1, c.centre_sigma, c.radius_sigma});
     }
     feed_until(frame.stamp);
     const auto pose = fuser.camera_history().lookup(frame.stamp);
     if (pose) rec.camera_position = pose->translation;
+    rec.camera_pose = pose;
     if (pose) {
       if (const auto truth = true_camera_pose(run.info, run.robot_truth, kicker, frame.stamp)) {
         rec.camera_rotation_error_rad =

@@ -229,8 +229,8 @@ void EstimatorNode::publish_observations(const PendingFrame& frame) {
   p.orientation().y(q.y());
   p.orientation().z(q.z());
   const MeasurementParams& mp = core_params_.measurement;
-  const double sp = std::hypot(settings_.localisation_position_sigma_m, mp.pose_position_sigma_m);
-  const double sh = std::hypot(settings_.localisation_heading_sigma_rad, mp.pose_heading_sigma_rad);
+  const ObservationPoseSigmas sigmas = observation_pose_sigmas(settings_, mp);
+  const double sp = sigmas.position_m, sh = sigmas.heading_rad;
   auto& cov = msg.camera_pose().covariance();
   cov.fill(0.0);
   for (int i = 0; i < 3; ++i) cov[7 * i] = sp * sp;

@@ -1,5 +1,7 @@
 #include "estimator_params.hpp"
 
+#include <cmath>
+
 #include "msl/robot_description/robot_description.hpp"
 
 namespace msl::trajectory_estimator {
@@ -209,6 +211,11 @@ void finish_estimator_params(EstimatorNodeParams* node, EstimatorParams* c) {
   c->measurement.distance_model =
       n.distance_model == "paper_small_angle" ? DistanceModel::kPaperSmallAngle : DistanceModel::kExactSphere;
   c->ekf.variant = n.ekf_variant == "current_state" ? EkfVariant::kCurrentState : EkfVariant::kInitialState;
+}
+
+ObservationPoseSigmas observation_pose_sigmas(const EstimatorNodeParams& node, const MeasurementParams& m) {
+  return {std::hypot(node.localisation_position_sigma_m, m.pose_position_sigma_m),
+          std::hypot(node.localisation_heading_sigma_rad, m.pose_heading_sigma_rad)};
 }
 
 }  // namespace msl::trajectory_estimator

@@ -57,4 +57,12 @@ void declare_estimator_params(params::ParameterSet& set, EstimatorParams* core, 
 /// (throws robot_description::DescriptionError).
 void finish_estimator_params(EstimatorNodeParams* node, EstimatorParams* core);
 
+/// The camera pose sigmas a robot puts on /ball/observations: its self-localisation and the estimator's own
+/// pose noise, per axis [m] and about the vertical [rad]. msl-eval gives a team dataset's robots the same.
+struct ObservationPoseSigmas {
+  double position_m = 0.0;
+  double heading_rad = 0.0;
+};
+ObservationPoseSigmas observation_pose_sigmas(const EstimatorNodeParams& node, const MeasurementParams& m);
+
 }  // namespace msl::trajectory_estimator

@@ -13,6 +13,7 @@
 #include "msl/evaluation/html_report.hpp"
 #include "msl/evaluation/offline_metrics.hpp"
 #include "msl/evaluation/offline_run.hpp"
+#include "msl/evaluation/offline_team.hpp"
 #include "msl/scene/dataset_export.hpp"
 #include "msl/scene/scenario.hpp"
 
@@ -534,6 +535,58 @@ TEST(RunDataset, KeeperLobEndToEnd) {
   ASSERT_TRUE(f.result.error_last_frame);
   EXPECT_LT(*f.result.error_last_frame, 0.15) << m.table;
   EXPECT_TRUE(m.false_tracks.empty()) << m.table;
+  fs::remove_all(d);
+}
+
+// A team dataset of the keeper lob and the robot at the side (keeper_lob_side extends keeper_lob), the side
+// robot's clock 5 ms ahead: each robot alone, and fused. The fused track is better than either robot alone,
+// within the team deployment's limits (0.05 / 0.02 m at 10 frames / last); with the offset left out of
+// team.yaml it gets worse, and the comparison names every robot.
+TEST(RunTeamDataset, TwoRobotsFusedBeatEachAloneAndTheClockOffsetIsApplied) {
+  const fs::path d = temp_dir("team");
+  const scene::SceneSimulator keeper(
+      scene::load_scenario(MSL_SOURCE_DIR "/config/scenarios/keeper_lob.yaml"));
+  const scene::SceneSimulator side(
+      scene::load_scenario(MSL_SOURCE_DIR "/config/scenarios/keeper_lob_side.yaml"));
+  scene::export_team_dataset({{"robot1", &keeper, 0}, {"robot2", &side, 5'000'000}}, d.string(), 0.0,
+                             1'000'000'000'000);
+  EXPECT_TRUE(fs::exists(d / "ball0/data.csv"));
+  EXPECT_FALSE(fs::exists(d / "robot1/ball0"));
+  TeamOfflineConfig config;  // in-code defaults (= config/*.yaml); the simulated robots know their poses
+  const TeamRunResult run = run_team_dataset(d.string(), config);
+  ASSERT_EQ(run.robots.size(), 2u);
+  EXPECT_EQ(run.team.frames.size(), run.robots[0].frames.size() + run.robots[1].frames.size());
+  EXPECT_EQ(std::count(run.frame_robot.begin(), run.frame_robot.end(), 1), 75);
+  EXPECT_EQ(run.counters.frames_late, 0u);
+  EXPECT_EQ(run.frame_period, 33'333'333);
+  const TeamMetrics m = compute_team_metrics(run);
+  const std::string table = team_comparison(run, m);
+  ASSERT_EQ(m.team.flights.size(), 1u) << table;
+  const FlightResult& team = m.team.flights[0].result;
+  ASSERT_TRUE(team.track_id && team.error_at_10_frames && team.error_last_frame) << table;
+  EXPECT_LE(*team.error_at_10_frames, 0.05) << table;
+  EXPECT_LE(*team.error_last_frame, 0.02) << table;
+  EXPECT_TRUE(m.team.false_tracks.empty()) << table;
+  for (const Metrics& alone : m.robots) {
+    ASSERT_EQ(alone.flights.size(), 1u) << table;
+    ASSERT_TRUE(alone.flights[0].result.error_at_20_frames) << table;
+  }
+  // The side robot alone lands 0.24 m off (it loses the ball early); the team does far better.
+  EXPECT_LT(*team.error_at_20_frames, 0.25 * *m.robots[1].flights[0].result.error_at_20_frames) << table;
+  EXPECT_NE(table.find("robot1 alone"), std::string::npos) << table;
+  EXPECT_NE(table.find("robot2 alone"), std::string::npos) << table;
+  EXPECT_NE(table.find("team (fused)"), std::string::npos) << table;
+
+  // The same folder, the side robot's 5 ms offset unknown: its bearings are 5 ms (5 cm along the flight,
+  // many sigmas) off, so the fused track gains little from it (measured: 0.047 m at 10 frames, as the keeper
+  // alone, against 0.028 m with the offset known).
+  dataset::write_team_yaml(d.string(), {{"robot1", "", 0}, {"robot2", "", 0}});
+  const TeamRunResult unknown_run = run_team_dataset(d.string(), config);
+  const TeamMetrics unknown = compute_team_metrics(unknown_run);
+  ASSERT_EQ(unknown.team.flights.size(), 1u);
+  ASSERT_TRUE(unknown.team.flights[0].result.error_at_10_frames);
+  EXPECT_GT(*unknown.team.flights[0].result.error_at_10_frames, *team.error_at_10_frames + 0.01)
+      << team_comparison(unknown_run, unknown);
   fs::remove_all(d);
 }
 

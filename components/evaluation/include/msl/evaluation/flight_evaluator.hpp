@@ -62,8 +62,10 @@ inline bool detection_on_ball(double distance_px, double true_radius_px, double 
 
 /// Frames after the kick (stamp > kick, the counting of frames_to_confirm) up to and including the first one
 /// whose candidates held the ball; -1 if none before the landing (landing 0: flight still open). `frames`:
-/// (image stamp, ball detected), in stamp order.
-int first_detection_frame(const std::vector<std::pair<TimeNs, bool>>& frames, const FlightResult& flight);
+/// (image stamp, ball detected), in stamp order. frame_period > 0: frames counted as camera periods, as
+/// FlightEvaluator::count_frames_by_period.
+int first_detection_frame(const std::vector<std::pair<TimeNs, bool>>& frames, const FlightResult& flight,
+                          TimeNs frame_period = 0);
 
 class FlightEvaluator {
  public:

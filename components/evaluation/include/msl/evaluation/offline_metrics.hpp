@@ -92,8 +92,9 @@ struct Metrics {
 };
 
 /// Judges a run. Truth reaches the evaluator just ahead of each frame (every sample up to the frame stamp
-/// and the next one), as /sim/ball_truth leads /ball/tracks in a live run.
-Metrics compute_metrics(const RunResult& run, double match_radius_m = 1.0);
+/// and the next one), as /sim/ball_truth leads /ball/tracks in a live run. frame_period > 0: frames after a
+/// kick are camera periods (a team's fused track has a frame per robot per period).
+Metrics compute_metrics(const RunResult& run, double match_radius_m = 1.0, TimeNs frame_period = 0);
 
 /// tracks.csv (DATASET.md "Track output"), plus the columns nis, confidence, segment, motion,
 /// drag_coefficient, drag_coefficient_sigma.

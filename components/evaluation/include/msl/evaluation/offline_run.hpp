@@ -93,6 +93,7 @@ struct CandidateRecord {
   double score = 0.0;
   bool ball = false;    ///< within the match distance of a true ball's projection
   int ball_index = -1;  ///< which ball (0: ball0, ...); -1: none
+  double centre_sigma_px = 0.0, radius_sigma_px = 0.0;  ///< the detector's (what a team estimator gets)
 };
 
 /// Everything that happened in one camera frame.
@@ -102,6 +103,7 @@ struct FrameRecord {
   std::vector<CandidateRecord> candidates;
   std::optional<Eigen::Vector2d> true_ball_px;  ///< the true ball projected with the fused pose, if in view
   std::optional<Eigen::Vector3d> camera_position;  ///< fused camera position in world [m]
+  std::optional<geometry::Pose3> camera_pose;      ///< fused T_world_camera at the stamp
   /// Fused camera pose at the image stamp against the true one (robot0 truth, the kicker joint, the mount):
   /// rotation angle [rad] and position error [m]; none without robot truth.
   std::optional<double> camera_rotation_error_rad;
@@ -119,6 +121,10 @@ struct OfflineConfig {
   /// A candidate counts as the ball when its centre is this close to the true ball's projection, or within
   /// half the projected radius if that is larger [px].
   double ball_match_px = 6.0;
+  /// Ball truth from this folder instead of the dataset's (a team's top folder), its stamps plus
+  /// ball_truth_offset_ns (the robot's clock offset: the truth is on the team clock).
+  std::string ball_truth_root;
+  TimeNs ball_truth_offset_ns = 0;
 };
 
 /// Result of a run: frame records, truth (empty when the dataset has none) and the cores' counters.
