@@ -66,8 +66,9 @@ std::optional<LandingCrlb> landing_crlb(const std::vector<CrlbFrame>& frames,
     c.radius_px = f.radius_px;
     c.sigma_center_px = centre_sigma_px;
     c.sigma_radius_px = radius_sigma_px;
-    const te::MeasurementResult r = te::make_measurement(c, f.stamp, camera, f.camera_pose,
-                                                         params.measurement, params.physics.ball_radius_m);
+    const te::MeasurementResult r =
+        te::make_measurement(c, f.stamp, f.camera ? *f.camera : camera, f.camera_pose, params.measurement,
+                             params.physics.ball_radius_m);
     if (!r.measurement) continue;
     Eigen::Matrix<double, 6, 7> phi;
     const te::Vector6d x = model.propagate_flight(x0, to_seconds(f.stamp - t0), &phi);

@@ -8,6 +8,9 @@ if(TARGET msl-eval AND TARGET msl_scene_export)
   # Footage from an independent simulator, shipped defaults (../shared/datasets beside the checkout).
   add_test(NAME integration.eval_foreign_datasets COMMAND ${eval_here}/foreign.sh ${eval_bin} ${CMAKE_SOURCE_DIR})
   set_tests_properties(integration.eval_foreign_datasets PROPERTIES TIMEOUT 300)
+  # A team dataset: msl_scene_export --team, msl-eval and msl_landing_crlb on it.
+  add_test(NAME integration.eval_team_dataset COMMAND ${eval_here}/team.sh ${eval_bin} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(integration.eval_team_dataset PROPERTIES TIMEOUT 300)
   # Bad dataset folders (missing, empty, NaN, out of order, truncated, a corrupt image) named by msl-eval.
   if(TARGET msl-launch)
     add_test(NAME integration.eval_bad_datasets COMMAND ${eval_here}/bad_datasets.sh ${eval_bin} ${CMAKE_SOURCE_DIR})

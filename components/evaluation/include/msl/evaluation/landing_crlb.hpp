@@ -22,6 +22,7 @@ struct CrlbFrame {
   geometry::Pose3 camera_pose;  ///< T_world_camera
   double u_px = 0.0, v_px = 0.0, radius_px = 0.0;
   int robot = 0;  ///< whose camera, for a team (index into robot_pose_covariance)
+  const geometry::PinholeCamera* camera = nullptr;  ///< this frame's camera model; null: landing_crlb's
 };
 
 struct LandingCrlb {
@@ -39,9 +40,10 @@ struct LandingCrlb {
 /// (drag_coefficient_sigma) is the only information beyond the frames, as in the estimator; the landing
 /// covariance then carries Cd's uncertainty. None if the information matrix is singular or the model
 /// predicts no floor contact.
-/// A team: frames of several robots (one camera model), each robot's world pose off by an error constant
-/// over the flight with covariance robot_pose_covariance[robot] over [x, y, yaw] (pose_bias.hpp; missing or
-/// zero: none). Those errors are unknowns with that prior, so the bound is the state's marginal over them.
+/// A team: frames of several robots (each frame's camera, or the one given), each robot's world pose off by
+/// an error constant over the flight with covariance robot_pose_covariance[robot] over [x, y, yaw]
+/// (pose_bias.hpp; missing or zero: none). Those errors are unknowns with that prior, so the bound is the
+/// state's marginal over them.
 std::optional<LandingCrlb> landing_crlb(const std::vector<CrlbFrame>& frames,
                                         const trajectory_estimator::Vector6d& state_at_first,
                                         const geometry::PinholeCamera& camera,
