@@ -27,6 +27,7 @@
 
 #include "msl/common/params.hpp"
 #include "msl/dataset/dataset.hpp"
+#include "msl/dataset/team.hpp"
 #include "msl/dataset/track_csv.hpp"
 #include "msl/robot_description/robot_description.hpp"
 #include "nav_fuser_params.hpp"
@@ -552,6 +553,71 @@ SensorConfig load_sensor_config(const std::string& path, const std::string& robo
   c.kicker = p.frames.kicker;
   c.camera = p.frames.camera;
   return c;
+}
+
+ExportOptions robot_options(const ExportOptions& base, const std::string& ns) {
+  ExportOptions o = base;
+  for (std::string* topic : {&o.image_topic, &o.imu_topic, &o.joints_topic, &o.camera_info_topic, &o.tf_topic,
+                             &o.tf_static_topic, &o.odom_topic, &o.ball_truth_topic, &o.robot_truth_topic})
+    *topic = ns + *topic;
+  for (auto& [topic, path] : o.csv) topic = ns + topic;
+  return o;
+}
+
+std::vector<ExportResult> export_team_recording(McapReader& reader, const ExportOptions& base,
+                                                const std::vector<TeamExportRobot>& robots) {
+  namespace fs = std::filesystem;
+  if (robots.empty()) throw std::runtime_error("a team export needs at least one robot namespace");
+  const fs::path final_dir(base.dataset_dir);
+  std::error_code ec;
+  if (fs::exists(final_dir, ec) && !(fs::is_directory(final_dir, ec) && fs::is_empty(final_dir, ec)))
+    throw std::runtime_error(base.dataset_dir + " exists and is not an empty folder (not overwritten)");
+  Staging staging;
+  staging.path = fs::path(final_dir.lexically_normal().string() + ".partial");
+  fs::remove_all(staging.path, ec);
+  fs::create_directories(staging.path);
+  std::vector<ExportResult> out;
+  std::vector<dataset::TeamRobot> layout;
+  for (const TeamExportRobot& r : robots) {
+    if (r.ns.size() < 2 || r.ns.front() != '/' || r.ns.find('/', 1) != std::string::npos)
+      throw std::runtime_error("'" + r.ns + "' is not a robot namespace (/robot1)");
+    const std::string name = r.ns.substr(1);
+    ExportOptions o = robot_options(base, r.ns);
+    o.csv.clear();
+    o.sensors = r.sensors;
+    o.dataset_dir = (staging.path / name).string();
+    o.source_name = base.source_name + " (" + r.ns + ")";
+    try {
+      out.push_back(export_recording(reader, o));
+    } catch (const std::exception& e) {
+      throw std::runtime_error(r.ns + ": " + e.what());
+    }
+    layout.push_back({name, o.dataset_dir, 0});
+  }
+  // The ball truth once, at the top: the first robot's (every robot's simulator flies the same balls).
+  for (std::size_t i = 0; i < layout.size(); ++i) {
+    for (int b = 0; fs::exists(fs::path(layout[i].root) / dataset::ball_truth_file(b)); ++b) {
+      const fs::path folder = (fs::path(layout[i].root) / dataset::ball_truth_file(b)).parent_path();
+      if (i == 0) {
+        fs::rename(folder, staging.path / folder.filename());
+      } else {
+        fs::remove_all(folder);
+        out[i].rows.erase(folder.filename().string());
+      }
+    }
+  }
+  try {
+    dataset::write_team_yaml(staging.path.string(), layout,
+                             "team recording " + base.source_name + " (msl-export)");
+  } catch (const dataset::DatasetError& e) {
+    throw std::runtime_error(e.what());
+  }
+  fs::rename(staging.path, final_dir, ec);
+  if (ec)
+    throw std::runtime_error("cannot rename " + staging.path.string() + " to " + base.dataset_dir + ": " +
+                             ec.message());
+  staging.keep = true;
+  return out;
 }
 
 }  // namespace msl::recorder

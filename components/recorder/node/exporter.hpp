@@ -67,4 +67,19 @@ struct ExportResult {
 /// message names every missing item; nothing is left at DIR then).
 ExportResult export_recording(McapReader& reader, const ExportOptions& options);
 
+/// `base` with every topic under namespace `ns` (/robot1): a robot's topics in a team recording.
+ExportOptions robot_options(const ExportOptions& base, const std::string& ns);
+
+/// One robot of a team recording: its namespace and what no topic carries of it.
+struct TeamExportRobot {
+  std::string ns;  ///< /robot1: its folder is robot1
+  SensorConfig sensors;
+};
+/// A team dataset (DATASET.md "Team datasets") from a recording of several robots: team.yaml, one dataset
+/// folder per robot (export_recording with robot_options) and the ball truth once at the top (the first
+/// robot's /sim/ball_truth). Written under DIR.partial, renamed at the end. Throws std::runtime_error naming
+/// the robot when its folder cannot be made. Results in robot order.
+std::vector<ExportResult> export_team_recording(McapReader& reader, const ExportOptions& base,
+                                                const std::vector<TeamExportRobot>& robots);
+
 }  // namespace msl::recorder

@@ -35,3 +35,9 @@ if(TARGET msl-eval AND TARGET msl-launch)
            COMMAND ${rec_here}/export_eval.sh ${rec_bin} ${CMAKE_SOURCE_DIR} 96)
   set_tests_properties(integration.recorder_export_eval PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE LABELS realtime)
 endif()
+# The same for a team: team.yaml live, msl-export --team-dataset, msl-eval on the team folder.
+if(TARGET msl-eval AND TARGET msl-launch AND TARGET msl_team_estimator)
+  add_test(NAME integration.recorder_team_export_eval
+           COMMAND ${rec_here}/team_export_eval.sh ${rec_bin} ${CMAKE_SOURCE_DIR} 123)
+  set_tests_properties(integration.recorder_team_export_eval PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE LABELS realtime)
+endif()

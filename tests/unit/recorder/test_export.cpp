@@ -207,6 +207,7 @@ TEST_F(ExportTest, WrongTypeForTheTrackCsvIsAnError) {
 struct RobotRecording {
   bool camera_info = true;
   bool tf = true;
+  std::string ns;  ///< every topic under this namespace (a team recording's robot)
 };
 // The camera mount of config/nav_fuser.yaml: camera optical frame -> kicker.
 const double kMount[16] = {0.0, 0.17364817766693033, 0.984807753012208,   0.15, -1.0, 0.0, 0.0, 0.0,
@@ -241,11 +242,11 @@ void write_robot_recording(const std::string& path, const RobotRecording& what) 
   o.output = path;
   Recording rec(o, MessageDefinitions::builtin());
   ASSERT_TRUE(rec.start());
-  const int cam = rec.add_topic({"/camera/image_raw", "sensor_msgs/msg/Image", "[]"});
-  const int info = rec.add_topic({"/camera/camera_info", "sensor_msgs/msg/CameraInfo", "[]"});
-  const int tf = rec.add_topic({"/tf", "tf2_msgs/msg/TFMessage", "[]"});
-  const int imu = rec.add_topic({"/robot/imu", "sensor_msgs/msg/Imu", "[]"});
-  const int joints = rec.add_topic({"/robot/joint_states", "sensor_msgs/msg/JointState", "[]"});
+  const int cam = rec.add_topic({what.ns + "/camera/image_raw", "sensor_msgs/msg/Image", "[]"});
+  const int info = rec.add_topic({what.ns + "/camera/camera_info", "sensor_msgs/msg/CameraInfo", "[]"});
+  const int tf = rec.add_topic({what.ns + "/tf", "tf2_msgs/msg/TFMessage", "[]"});
+  const int imu = rec.add_topic({what.ns + "/robot/imu", "sensor_msgs/msg/Imu", "[]"});
+  const int joints = rec.add_topic({what.ns + "/robot/joint_states", "sensor_msgs/msg/JointState", "[]"});
   const std::int64_t t0 = 7'000'000'000;
   for (int k = 0; k < 4; ++k) {
     const std::int64_t t = t0 + k * 33'333'333 + (k > 1 ? 1 : 0);  // 30 fps as integer ns
@@ -407,6 +408,38 @@ TEST_F(ExportTest, MissingCameraInfoAndTfIsAnErrorThatNamesThemAndWritesNothing)
   x.data_only = true;
   EXPECT_THROW(export_recording(reader, x), std::runtime_error);
   EXPECT_EQ(lines(dir_ / "full" / "keep.txt"), std::vector<std::string>{"x"});
+}
+
+// A team recording: each robot's topics under its namespace become its folder, team.yaml lists them; a robot
+// whose topics are missing is named and nothing is left at DIR.
+TEST_F(ExportTest, TeamRecordingBecomesATeamFolderAndAMissingRobotIsNamed) {
+  const auto mcap = (dir_ / "team.mcap").string();
+  write_robot_recording(mcap, {true, true, "/robot2"});
+  McapReader reader;
+  ASSERT_TRUE(reader.open(mcap));
+  ExportOptions x;
+  x.dataset_dir = (dir_ / "team").string();
+  x.source_name = mcap;
+  EXPECT_EQ(robot_options(x, "/robot2").imu_topic, "/robot2/robot/imu");
+  const auto r = export_team_recording(reader, x, {{"/robot2", SensorConfig{}}});
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].rows.at("cam0"), 4u);
+  EXPECT_EQ(lines(dir_ / "team" / "team.yaml").back(), "robots: [robot2]");
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "team" / "robot2" / "cam0" / "sensor.yaml"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "team.partial"));
+
+  x.dataset_dir = (dir_ / "team2").string();
+  std::string error;
+  try {
+    export_team_recording(reader, x, {{"/robot2", SensorConfig{}}, {"/robot1", SensorConfig{}}});
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  EXPECT_EQ(error.rfind("/robot1: ", 0), 0u) << error;
+  EXPECT_NE(error.find("/robot1/camera/camera_info"), std::string::npos) << error;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "team2"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "team2.partial"));
+  EXPECT_THROW(export_team_recording(reader, x, {{"robot1", SensorConfig{}}}), std::runtime_error);
 }
 
 }  // namespace
