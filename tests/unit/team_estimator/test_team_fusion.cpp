@@ -235,8 +235,9 @@ Summary monte_carlo(const RunOptions& options, int runs, const char* label,
       s.nees_landing += *e.nees_landing;
     }
     if (std::getenv("TEAM_VERBOSE"))
-      std::printf("  run %d: %.3f %.3f %.3f\n", i, e.at5.value_or(-1), e.at10.value_or(-1),
-                  e.last.value_or(-1));
+      std::printf("  run %d: %.3f %.3f %.3f (bound %.3f %.3f %.3f)\n", i, e.at5.value_or(-1),
+                  e.at10.value_or(-1), e.last.value_or(-1), e.bound5.value_or(-1), e.bound10.value_or(-1),
+                  e.bound_last.value_or(-1));
     ++s.runs;
     if (e.at5) ++s.tracked5, s5 += *e.at5 * *e.at5;
     if (e.at10) ++s.tracked10, s10 += *e.at10 * *e.at10;
