@@ -20,35 +20,46 @@
 
 namespace {
 
-int export_team(int argc, char** argv) {
-  const std::string out_dir = argv[2];
-  std::vector<std::string> scenarios;
-  std::vector<std::pair<std::string, msl::TimeNs>> offsets;
+// The options after the positional arguments; files named are appended to `positional`. False (said) for a
+// bad one; --clock-offset-ns only with `team`.
+struct ExportArgs {
   double duration_s = 0.0;
   msl::TimeNs time_zero_ns = 0;
-  for (int i = 3; i < argc; ++i) {
+  std::vector<std::pair<std::string, msl::TimeNs>> offsets;
+  std::vector<std::string> positional;
+};
+bool parse_args(int argc, char** argv, int first, bool team, ExportArgs* out) {
+  for (int i = first; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--duration" && i + 1 < argc) {
-      duration_s = std::atof(argv[++i]);
+      out->duration_s = std::atof(argv[++i]);
     } else if (a == "--time-zero-ns" && i + 1 < argc) {
-      time_zero_ns = std::atoll(argv[++i]);
-    } else if (a == "--clock-offset-ns" && i + 1 < argc) {
+      out->time_zero_ns = std::atoll(argv[++i]);
+    } else if (team && a == "--clock-offset-ns" && i + 1 < argc) {
       const std::string v = argv[++i];
       const auto eq = v.find('=');
       char* end = nullptr;
       const long long ns = eq == std::string::npos ? 0 : std::strtoll(v.c_str() + eq + 1, &end, 10);
       if (eq == std::string::npos || end == v.c_str() + eq + 1 || *end != '\0') {
         std::fprintf(stderr, "msl_scene_export: --clock-offset-ns needs ROBOT=NS, got '%s'\n", v.c_str());
-        return 2;
+        return false;
       }
-      offsets.emplace_back(v.substr(0, eq), ns);
-    } else if (!a.empty() && a[0] == '-') {
+      out->offsets.emplace_back(v.substr(0, eq), ns);
+    } else if (!team || (!a.empty() && a[0] == '-')) {
       std::fprintf(stderr, "msl_scene_export: unknown argument '%s'\n", a.c_str());
-      return 2;
+      return false;
     } else {
-      scenarios.push_back(a);
+      out->positional.push_back(a);
     }
   }
+  return true;
+}
+
+int export_team(int argc, char** argv) {
+  const std::string out_dir = argv[2];
+  ExportArgs args;
+  if (!parse_args(argc, argv, 3, true, &args)) return 2;
+  const std::vector<std::string>& scenarios = args.positional;
   if (scenarios.empty()) {
     std::fprintf(stderr, "msl_scene_export: --team needs OUT_DIR and at least one scenario\n");
     return 2;
@@ -60,7 +71,7 @@ int export_team(int argc, char** argv) {
       sims.push_back(std::make_unique<msl::scene::SceneSimulator>(msl::scene::load_scenario(scenarios[i])));
       robots.push_back({"robot" + std::to_string(i + 1), sims.back().get(), 0});
     }
-    for (const auto& [name, ns] : offsets) {
+    for (const auto& [name, ns] : args.offsets) {
       const std::string robot = name;
       const auto r =
           std::find_if(robots.begin(), robots.end(), [&](const auto& x) { return x.name == robot; });
@@ -71,7 +82,8 @@ int export_team(int argc, char** argv) {
       }
       r->clock_offset_ns = ns;
     }
-    const auto summaries = msl::scene::export_team_dataset(robots, out_dir, duration_s, time_zero_ns);
+    const auto summaries =
+        msl::scene::export_team_dataset(robots, out_dir, args.duration_s, args.time_zero_ns);
     for (std::size_t i = 0; i < summaries.size(); ++i)
       std::printf("msl_scene_export: %s (%s): wrote %zu frames, %zu imu and joint samples\n",
                   robots[i].name.c_str(), scenarios[i].c_str(), summaries[i].frames,
@@ -118,22 +130,11 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  double duration_s = 0.0;
-  msl::TimeNs time_zero_ns = 0;
-  for (int i = 3; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--duration" && i + 1 < argc) {
-      duration_s = std::atof(argv[++i]);
-    } else if (a == "--time-zero-ns" && i + 1 < argc) {
-      time_zero_ns = std::atoll(argv[++i]);
-    } else {
-      std::fprintf(stderr, "unknown argument '%s'\n", a.c_str());
-      return 2;
-    }
-  }
+  ExportArgs args;
+  if (!parse_args(argc, argv, 3, false, &args)) return 2;
   try {
     const msl::scene::SceneSimulator sim(msl::scene::load_scenario(argv[1]));
-    const auto s = msl::scene::export_dataset(sim, argv[2], duration_s, time_zero_ns);
+    const auto s = msl::scene::export_dataset(sim, argv[2], args.duration_s, args.time_zero_ns);
     std::printf("msl_scene_export: wrote %zu frames, %zu imu and joint samples to %s\n", s.frames,
                 s.imu_samples, argv[2]);
   } catch (const std::exception& e) {

@@ -20,11 +20,7 @@ for compression in none zstd lz4; do
   "$bin/msl_rec_test_pub" --set node.domain_id="$domain" --set duration_s="$duration" >"$work/pub.out" \
     || fail "$compression: publisher failed: $(cat "$work/pub.out")"
   sleep 1
-  kill -INT "$rec_pid"
-  rc=0
-  wait "$rec_pid" || rc=$?
-  rec_pid=
-  [ "$rc" -eq 0 ] || fail "$compression: recorder exit $rc: $(tail -5 "$work/rec.err")"
+  stop_recorder "$work/rec.err" "$compression"
   "$bin/msl-export" "$out" --list >"$work/list.out" || fail "$compression: msl-export --list: $(cat "$work/list.out")"
   grep -q "status: closed" "$work/list.out" || fail "$compression: file not closed: $(cat "$work/list.out")"
   expect=()

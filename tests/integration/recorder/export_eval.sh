@@ -21,11 +21,7 @@ timeout 150 "$bin/msl-launch" "$src/config/deployments/sim.yaml" --set SCENARIO=
   >"$work/live.log" 2>&1 ||
   { tail -30 "$work/live.log"; fail "live run failed"; }
 sleep 0.5
-kill -INT "$rec_pid"
-rc=0
-wait "$rec_pid" || rc=$?
-rec_pid=
-[ "$rc" -eq 0 ] || fail "recorder exit $rc: $(tail -5 "$work/rec.err")"
+stop_recorder "$work/rec.err"
 grep '^recorder:' "$work/rec.out"
 live=$(flight_row "$work/live.log")
 [ -n "$live" ] || { tail -30 "$work/live.log"; fail "no sim_report table in the live run"; }

@@ -21,11 +21,7 @@ read -r -a stat <"/proc/$rec_pid/stat"
 t1=$(date +%s.%N)
 cpu=$(awk -v u="${stat[13]}" -v s="${stat[14]}" -v hz="$(getconf CLK_TCK)" -v a="$t0" -v b="$t1" \
   'BEGIN {printf "%.1f", 100 * (u + s) / hz / (b - a)}')
-kill -INT "$rec_pid"
-rc=0
-wait "$rec_pid" || rc=$?
-rec_pid=
-[ "$rc" -eq 0 ] || fail "recorder exit $rc: $(tail -5 "$work/rec.err")"
+stop_recorder "$work/rec.err"
 "$bin/msl-export" "$work/rec.mcap" --list >"$work/list.out" || fail "msl-export --list: $(cat "$work/list.out")"
 grep -q "status: closed" "$work/list.out" || fail "file not closed: $(cat "$work/list.out")"
 expect=()

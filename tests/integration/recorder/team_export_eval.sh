@@ -25,11 +25,7 @@ timeout 150 "$bin/msl-launch" "$src/config/deployments/team.yaml" --no-color --s
   --set RECORDING="$work/launch.mcap" --set ROBOT1_FILE="$work/robot1.yaml" --set ROBOT2_FILE="$work/robot2.yaml" \
   --set log_dir="$work/log" >"$work/live.log" 2>&1 || { tail -30 "$work/live.log"; fail "live team run failed"; }
 sleep 0.5
-kill -INT "$rec_pid"
-rc=0
-wait "$rec_pid" || rc=$?
-rec_pid=
-[ "$rc" -eq 0 ] || fail "recorder exit $rc: $(tail -5 "$work/rec.err")"
+stop_recorder "$work/rec.err"
 grep '^recorder:' "$work/rec.out"
 row() { sed -nE "s/^\[$1\] +//p" "$work/live.log" | awk '!done && $1 == 1 && $2 ~ /^[0-9.]+$/ { print; done = 1 }'; }
 live_team=$(row team_report)
