@@ -7,7 +7,7 @@ exclude: []                   # ROS topics never recorded
 split:
   max_bytes: 0                # start a new file at this size [bytes]; 0 = never
   max_duration_s: 300.0       # start a new file after this much log time [s]; 0 = never (each file keeps its
-                              # chunk index in memory until it is closed: about 1 KB per chunk)
+                              # chunk index in memory until it is closed: about 250 bytes per chunk)
 chunk_size_bytes: 4194304     # MCAP chunk size [bytes]
 compression: none             # chunk compression: none (rosbag2 default) | zstd (level 1) | lz4 (frame format)
 flush_period_s: 0.5           # write the pending chunk at least this often [s]; a SIGKILL loses at most this much

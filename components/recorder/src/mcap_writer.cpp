@@ -73,7 +73,7 @@ std::uint16_t McapWriter::add_channel(std::uint16_t schema_id, const std::string
 bool McapWriter::write(const mcap::MessageView& m) {
   if (failed_ || closed_) return false;
   if (m.channel_id == 0 || m.channel_id > channels_.size()) return false;
-  if (chunk_index_.empty() && chunk_.empty()) chunk_start_time_ = chunk_end_time_ = m.log_time;
+  if (chunk_.empty()) chunk_start_time_ = chunk_end_time_ = m.log_time;
   chunk_index_[m.channel_id].emplace_back(m.log_time, chunk_.size());
   Encoder e(chunk_);
   e.u8(static_cast<std::uint8_t>(Opcode::kMessage));
@@ -133,6 +133,7 @@ bool McapWriter::flush() {
   Encoder ie(indexes);
   std::uint64_t pos = offset_ + index.chunk_length;
   for (auto& [channel, entries] : chunk_index_) {
+    if (entries.empty()) continue;
     std::stable_sort(entries.begin(), entries.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
     index.message_index_offsets[channel] = pos + indexes.size();
@@ -148,10 +149,21 @@ bool McapWriter::flush() {
   index.message_index_length = indexes.size();
   if (!emit_data(scratch_) || !emit_data(*records) || !emit_data(indexes)) return false;
   good_offset_ = offset_;
-  chunk_indexes_.push_back(std::move(index));
+  Encoder ci(chunk_index_records_);
+  const auto rec = ci.begin_record(Opcode::kChunkIndex);
+  ci.u64(index.message_start_time);
+  ci.u64(index.message_end_time);
+  ci.u64(index.chunk_start_offset);
+  ci.u64(index.chunk_length);
+  ci.u16_u64_map(index.message_index_offsets);
+  ci.u64(index.message_index_length);
+  ci.str(index.compression);
+  ci.u64(index.compressed_size);
+  ci.u64(index.uncompressed_size);
+  ci.end_record(rec);
   ++stats_.chunk_count;
   chunk_.clear();
-  chunk_index_.clear();
+  for (auto& [channel, entries] : chunk_index_) entries.clear();
   return true;
 }
 
@@ -219,21 +231,8 @@ bool McapWriter::close() {
   group(Opcode::kChannel, [&] {
     for (const auto& x : channels_) mcap::encode_channel(s, x);
   });
-  group(Opcode::kChunkIndex, [&] {
-    for (const auto& c : chunk_indexes_) {
-      const auto r = s.begin_record(Opcode::kChunkIndex);
-      s.u64(c.message_start_time);
-      s.u64(c.message_end_time);
-      s.u64(c.chunk_start_offset);
-      s.u64(c.chunk_length);
-      s.u16_u64_map(c.message_index_offsets);
-      s.u64(c.message_index_length);
-      s.str(c.compression);
-      s.u64(c.compressed_size);
-      s.u64(c.uncompressed_size);
-      s.end_record(r);
-    }
-  });
+  group(Opcode::kChunkIndex,
+        [&] { summary.insert(summary.end(), chunk_index_records_.begin(), chunk_index_records_.end()); });
   group(Opcode::kMetadataIndex, [&] {
     for (const auto& m : metadata_indexes_) {
       const auto r = s.begin_record(Opcode::kMetadataIndex);

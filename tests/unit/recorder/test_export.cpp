@@ -380,7 +380,7 @@ TEST_F(ExportTest, SensorFilesComeFromCameraInfoTfStampsAndTheNavConfig) {
 
 TEST_F(ExportTest, MissingCameraInfoAndTfIsAnErrorThatNamesThemAndWritesNothing) {
   const auto mcap = (dir_ / "bare.mcap").string();
-  write_robot_recording(mcap, {false, false});
+  write_robot_recording(mcap, {false, false, ""});
   McapReader reader;
   ASSERT_TRUE(reader.open(mcap));
   ExportOptions x;

@@ -76,7 +76,10 @@ class McapWriter {
   std::uint32_t data_crc_ = 0;     // running CRC of the data section
   std::vector<mcap::Schema> schemas_;
   std::vector<mcap::Channel> channels_;
-  std::vector<mcap::ChunkIndex> chunk_indexes_;
+  // The summary's Chunk Index records, encoded as each chunk is written: a few hundred bytes a chunk held
+  // until the file closes (a struct with a map per chunk took about 1.2 KB, 0.5 MB per 300 s file at 2
+  // chunks/s).
+  std::vector<std::uint8_t> chunk_index_records_;
   std::vector<std::pair<std::string, std::map<std::string, std::string>>> metadata_;  // written at close
   struct MetadataIndex {
     std::uint64_t offset, length;
@@ -86,6 +89,7 @@ class McapWriter {
   mcap::Statistics stats_;
   // Current chunk.
   std::vector<std::uint8_t> chunk_;
+  // Message index of the current chunk by channel; the vectors are kept (emptied) from chunk to chunk.
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;
   std::uint64_t chunk_start_time_ = 0;
   std::uint64_t chunk_end_time_ = 0;
