@@ -50,7 +50,8 @@ while kill -0 "$launch_pid" 2>/dev/null; do
     rss=$(awk '/^VmRSS:/ { print $2 }' "/proc/$pid/status" 2>/dev/null) || continue
     # utime + stime: fields 14 and 15, after the ")" that ends the command name.
     ticks=$(sed -E 's/^.*\) //' "/proc/$pid/stat" 2>/dev/null | awk '{ print $12 + $13 }') || continue
-    fds=$(find "/proc/$pid/fd" -mindepth 1 -maxdepth 1 2>/dev/null | wc -l)
+    # A process that ends between these reads fails find: under pipefail that must skip it, not end the soak.
+    fds=$(find "/proc/$pid/fd" -mindepth 1 -maxdepth 1 2>/dev/null | wc -l) || continue
     [ -n "$name" ] && [ -n "$rss" ] && echo "$t,$name,$pid,$rss,$ticks,$fds" >>"$OUT/samples.csv"
   done
   sleep 1
