@@ -132,7 +132,10 @@ std::string NavFuserNode::summary() const {
          " imu, " + std::to_string(d.joints_fused) + " wheel intervals; rejected " +
          std::to_string(d.rejected_non_finite + d.rejected_stale + d.rejected_out_of_order +
                         d.rejected_time_jump) +
-         "; odom published " + std::to_string(odom_pub_ ? odom_pub_->published() : 0);
+         " (out of order " + std::to_string(d.rejected_out_of_order) + ", stale " +
+         std::to_string(d.rejected_stale) + ", time jump " + std::to_string(d.rejected_time_jump) +
+         ", non-finite " + std::to_string(d.rejected_non_finite) + "); odom published " +
+         std::to_string(odom_pub_ ? odom_pub_->published() : 0);
 }
 
 void NavFuserNode::update_diagnostics() {
