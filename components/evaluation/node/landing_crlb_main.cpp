@@ -151,7 +151,24 @@ int dataset_bound(const std::string& root, int frames, double centre_sigma, doub
   for (std::size_t i = 0; i < layout.robots.size(); ++i)
     robots.push_back(robot_frames(layout.robots[i].root, ball, layout.robots[i].clock_offset_ns, *kick,
                                   frames, r, static_cast<int>(i), layout.team));
-  // The state at the first frame any robot saw, and each frame with its robot's camera.
+  // The bound from the true state at the first of the frames.
+  const auto bound_of = [&](const std::vector<ev::CrlbFrame>& seen,
+                            const msl::geometry::PinholeCamera& camera,
+                            const std::vector<Eigen::Matrix3d>& pose_covariances) {
+    te::Vector6d first = te::Vector6d::Zero();
+    if (!seen.empty())
+      if (const auto b = ev::interpolate_truth(ball, seen.front().stamp)) first << b->position, b->velocity;
+    return ev::landing_crlb(seen, first, camera, params, centre_sigma, radius_sigma, pose_covariances);
+  };
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    std::vector<ev::CrlbFrame> alone = robots[i].seen;
+    for (ev::CrlbFrame& f : alone) f.robot = 0;
+    if (layout.team) std::printf("%s alone: ", layout.robots[i].name.c_str());
+    print_bound(1, kick_s, robots[i].after, bound_of(alone, robots[i].camera, {pose_covariance}),
+                alone.size(), known_cd);
+  }
+  if (!layout.team) return 0;
+  // Every robot's frames in time order, each with its robot's camera.
   std::vector<ev::CrlbFrame> all;
   for (RobotFrames& rf : robots)
     for (ev::CrlbFrame f : rf.seen) {
@@ -159,32 +176,8 @@ int dataset_bound(const std::string& root, int frames, double centre_sigma, doub
       all.push_back(f);
     }
   std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.stamp < b.stamp; });
-  const auto state_at = [&](msl::TimeNs t) {
-    te::Vector6d x = te::Vector6d::Zero();
-    if (const auto b = ev::interpolate_truth(ball, t)) x << b->position, b->velocity;
-    return x;
-  };
-  if (!layout.team) {
-    const RobotFrames& rf = robots.front();
-    const auto bound = ev::landing_crlb(
-        rf.seen, rf.seen.empty() ? te::Vector6d::Zero().eval() : state_at(rf.seen.front().stamp), rf.camera,
-        params, centre_sigma, radius_sigma, {pose_covariance});
-    print_bound(1, kick_s, rf.after, bound, rf.seen.size(), known_cd);
-    return 0;
-  }
-  for (std::size_t i = 0; i < robots.size(); ++i) {
-    const RobotFrames& rf = robots[i];
-    std::vector<ev::CrlbFrame> alone = rf.seen;
-    for (ev::CrlbFrame& f : alone) f.robot = 0;
-    const auto bound =
-        ev::landing_crlb(alone, alone.empty() ? te::Vector6d::Zero().eval() : state_at(alone.front().stamp),
-                         rf.camera, params, centre_sigma, radius_sigma, {pose_covariance});
-    std::printf("%s alone: ", layout.robots[i].name.c_str());
-    print_bound(1, kick_s, rf.after, bound, rf.seen.size(), known_cd);
-  }
-  const auto bound = ev::landing_crlb(
-      all, all.empty() ? te::Vector6d::Zero().eval() : state_at(all.front().stamp), robots.front().camera,
-      params, centre_sigma, radius_sigma, std::vector<Eigen::Matrix3d>(robots.size(), pose_covariance));
+  const auto bound =
+      bound_of(all, robots.front().camera, std::vector<Eigen::Matrix3d>(robots.size(), pose_covariance));
   std::printf("team of %zu: ", robots.size());
   print_bound(1, kick_s, frames, bound, all.size(), known_cd);
   return 0;

@@ -50,9 +50,13 @@ TeamRunResult run_team_dataset(const std::string& root, const TeamOfflineConfig&
   fused.info = first.info;
   fused.info.name = "team";
   fused.ball_radius_m = config.team.estimator.physics.ball_radius_m;
-  fused.ball_truth = load_ball_truth(run.layout.truth_root);
-  for (int b = 1; b < dataset::ball_truth_count(run.layout.truth_root); ++b)
-    fused.other_ball_truth.push_back(load_ball_truth(run.layout.truth_root, b));
+  // The truth as read for the first robot, back on the team clock.
+  fused.ball_truth = first.ball_truth;
+  fused.other_ball_truth = first.other_ball_truth;
+  const TimeNs first_offset = run.layout.robots.front().clock_offset_ns;
+  for (BallTruth& b : fused.ball_truth) b.stamp -= first_offset;
+  for (auto& truth : fused.other_ball_truth)
+    for (BallTruth& b : truth) b.stamp -= first_offset;
   for (const RunResult& r : run.robots) {
     fused.frames_unreadable += r.frames_unreadable;
     fused.unreadable.insert(fused.unreadable.end(), r.unreadable.begin(), r.unreadable.end());

@@ -153,6 +153,20 @@ ChunkIndex decode_chunk_index(Decoder& d) {
   return c;
 }
 
+void encode_chunk_index(Encoder& e, const ChunkIndex& c) {
+  const auto pos = e.begin_record(Opcode::kChunkIndex);
+  e.u64(c.message_start_time);
+  e.u64(c.message_end_time);
+  e.u64(c.chunk_start_offset);
+  e.u64(c.chunk_length);
+  e.u16_u64_map(c.message_index_offsets);
+  e.u64(c.message_index_length);
+  e.str(c.compression);
+  e.u64(c.compressed_size);
+  e.u64(c.uncompressed_size);
+  e.end_record(pos);
+}
+
 void encode_schema(Encoder& e, const Schema& s) {
   const auto pos = e.begin_record(Opcode::kSchema);
   e.u16(s.id);

@@ -150,17 +150,7 @@ bool McapWriter::flush() {
   if (!emit_data(scratch_) || !emit_data(*records) || !emit_data(indexes)) return false;
   good_offset_ = offset_;
   Encoder ci(chunk_index_records_);
-  const auto rec = ci.begin_record(Opcode::kChunkIndex);
-  ci.u64(index.message_start_time);
-  ci.u64(index.message_end_time);
-  ci.u64(index.chunk_start_offset);
-  ci.u64(index.chunk_length);
-  ci.u16_u64_map(index.message_index_offsets);
-  ci.u64(index.message_index_length);
-  ci.str(index.compression);
-  ci.u64(index.compressed_size);
-  ci.u64(index.uncompressed_size);
-  ci.end_record(rec);
+  mcap::encode_chunk_index(ci, index);
   ++stats_.chunk_count;
   chunk_.clear();
   for (auto& [channel, entries] : chunk_index_) entries.clear();

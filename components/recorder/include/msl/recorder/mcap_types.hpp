@@ -149,6 +149,7 @@ Schema decode_schema(Decoder& d);
 Channel decode_channel(Decoder& d);
 Statistics decode_statistics(Decoder& d);
 ChunkIndex decode_chunk_index(Decoder& d);
+void encode_chunk_index(Encoder& e, const ChunkIndex& c);
 void encode_schema(Encoder& e, const Schema& s);
 void encode_channel(Encoder& e, const Channel& c);
 
