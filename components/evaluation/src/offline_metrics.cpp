@@ -357,8 +357,8 @@ std::string metrics_json(const Metrics& m, const RunResult& run) {
     << ", \"tracks_not_created_limit\": " << c.tracks_not_created_limit
     << ", \"tracks_evicted_budget\": " << c.tracks_evicted_budget
     << ", \"clutter_forgotten\": " << c.clutter_forgotten << ", \"tracks_merged\": " << c.tracks_merged
-    << ", \"tracks_lost\": " << c.tracks_lost << ", \"ml_fits\": " << c.ml_fits
-    << ", \"ml_fits_unusable\": " << c.ml_fits_unusable
+    << ", \"tracks_absorbed\": " << c.tracks_absorbed << ", \"tracks_lost\": " << c.tracks_lost
+    << ", \"ml_fits\": " << c.ml_fits << ", \"ml_fits_unusable\": " << c.ml_fits_unusable
     << ", \"ml_unusable_solver\": " << c.ml_unusable_solver
     << ", \"ml_unusable_cost\": " << c.ml_unusable_cost
     << ", \"ml_unusable_covariance\": " << c.ml_unusable_covariance

@@ -87,6 +87,7 @@ ManagerCounters& ManagerCounters::operator+=(const ManagerCounters& o) {
   tracks_evicted_budget += o.tracks_evicted_budget;
   clutter_forgotten += o.clutter_forgotten;
   tracks_merged += o.tracks_merged;
+  tracks_absorbed += o.tracks_absorbed;
   ekf_updates += o.ekf_updates;
   ekf_gated += o.ekf_gated;
   segments_from_nis += o.segments_from_nis;
@@ -529,7 +530,79 @@ void TrackManager::try_ml(Track& t, const Frame& frame, FrameOutput* out) {
     event(out, frame.stamp, t, TrackEventKind::kConfirmed, now_rolling ? "rolling" : "aerial",
           r.normalized_cost);
   }
-  if (n >= params_.ml.ekf_handoff_measurements) start_ekf(t, frame.stamp, "fit", out);
+  Track& kept = now_rolling ? t : absorb_other_views(t, frame, out);
+  if (static_cast<int>(kept.segment_measurements.size()) >= params_.ml.ekf_handoff_measurements)
+    start_ekf(kept, frame.stamp, "fit", out);
+}
+
+TrackManager::Track& TrackManager::absorb_other_views(Track& t, const Frame& frame, FrameOutput* out) {
+  // An unfitted track gates its candidates on bearings from one camera, so another robot's view of the same
+  // ball starts a track of its own, and may be fitted on its own, until one fit predicts the other's views:
+  // that fit takes the other track's measurements once each one is inside its gate and the joint fit stays
+  // usable (the second view's early frames are what triangulates the range). The older of two fitted tracks
+  // keeps its id.
+  Track* keep = &t;
+  for (Track& u : tracks_) {
+    if (&u == keep || u.is_clutter() || u.evicted || u.segment_measurements.empty() ||
+        u.motion != TrackMotion::kAerial || (u.phase != TrackPhase::kTentative && u.phase != TrackPhase::kMl))
+      continue;
+    const Track& fitted = *keep;
+    if (fitted.segment_measurements.size() + u.segment_measurements.size() >
+        static_cast<std::size_t>(params_.ml.max_measurements))
+      continue;
+    bool inside = true;
+    for (const Measurement& m : u.segment_measurements) {
+      // One frame holds one view of a ball.
+      const bool same_frame =
+          std::any_of(fitted.segment_measurements.begin(), fitted.segment_measurements.end(),
+                      [&](const Measurement& o) { return o.stamp == m.stamp; });
+      const StateEstimate e = track_estimate(fitted, m.stamp);
+      const Eigen::Matrix3d h = measurement_jacobian(e.state.head<3>(), m.camera_position);
+      const Eigen::Matrix3d hph = h * e.covariance.topLeftCorner<3, 3>() * h.transpose() +
+                                  stamp_covariance(e.state.head<3>(), e.state.tail<3>(), m.camera_position,
+                                                   params_.measurement.stamp_sigma_s);
+      const Innovation in =
+          innovation(m.z, m.covariance, measurement_function(e.state.head<3>(), m.camera_position), hph);
+      if (same_frame || !(in.nis <= association_gate_)) {
+        inside = false;
+        break;
+      }
+    }
+    if (!inside) continue;
+    std::vector<Measurement> joint = fitted.segment_measurements;
+    joint.insert(joint.end(), u.segment_measurements.begin(), u.segment_measurements.end());
+    const auto by_stamp = [](const Measurement& x, const Measurement& y) { return x.stamp < y.stamp; };
+    std::sort(joint.begin(), joint.end(), by_stamp);
+    const TimeNs t_ref = joint.front().stamp;
+    ++out->counters.ml_fits;
+    MlResult r = ml_flight_.fit(joint, t_ref, track_estimate(fitted, t_ref).state,
+                                fitted.ml->flight.drag_coefficient());
+    if (!r.verdict.usable()) continue;
+    Track& into = (u.ml && u.created < keep->created) ? u : *keep;
+    Track& from = &into == &u ? *keep : u;
+    into.segment_measurements = std::move(joint);
+    into.ml = r;
+    into.ml_last_stamp = into.segment_measurements.back().stamp;
+    into.pending.reset();
+    into.ml_failures = 0;
+    into.phase = TrackPhase::kMl;
+    into.model = flight_model_.type() == MotionModelType::kDrag
+                     ? flight_model_.with_drag_coefficient(r.flight.drag_coefficient())
+                     : flight_model_;
+    into.total_measurements += from.total_measurements;
+    into.last_update = std::max(into.last_update, from.last_update);
+    std::deque<Measurement> recent = into.recent;
+    recent.insert(recent.end(), from.recent.begin(), from.recent.end());
+    std::sort(recent.begin(), recent.end(), by_stamp);
+    while (recent.size() > kRecentKeep) recent.pop_front();
+    into.recent = std::move(recent);
+    from.evicted = true;
+    ++out->counters.tracks_absorbed;
+    event(out, frame.stamp, from, TrackEventKind::kRemoved, "absorbed by " + std::to_string(into.id),
+          r.normalized_cost);
+    keep = &into;
+  }
+  return *keep;
 }
 
 void TrackManager::start_ekf(Track& t, TimeNs stamp, const std::string& why, FrameOutput* out) {

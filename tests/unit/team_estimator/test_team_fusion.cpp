@@ -62,6 +62,10 @@ struct Errors {
   std::optional<double> nees_state, nees_landing;
   std::optional<double> bound5, bound10, bound_last;  ///< Cramer-Rao bound (RMS) of the landing point there
   std::set<std::uint32_t> ids_after_silence;  ///< the ball's track ids in frames after the side robot's last
+  int track_measurements = 0;                 ///< of the ball's track, at the latest frame
+  int measurements5 = 0;                      ///< the track's, at 5 frames ...
+  std::size_t views5 = 0;                     ///< ... and the views of the ball by then (both robots')
+  std::uint64_t absorbed = 0;                 ///< the manager's tracks_absorbed over the flight
 };
 
 // How a flight is seen.
@@ -110,6 +114,7 @@ double landing_error(const std::vector<te::FrameOutput>& frames, const sim::Kick
       e = de.norm();
       *found = true;
       id = t.id;
+      if (errors) errors->track_measurements = t.total_measurements;
       if (errors) {
         const te::Vector6d dx = t.estimate.state - kick.at(to_seconds(f.stamp) - 1.0);
         errors->nees_state = dx.dot(t.estimate.covariance.ldlt().solve(dx));
@@ -196,6 +201,7 @@ Errors run(const sim::Kick& kick, const RunOptions& o, std::mt19937* rng,
     if (t > kick.t0_s) {
       ++keeper_frames;
       if (keeper_frames == 5) out.at5 = latest, out.bound5 = bound();
+      if (keeper_frames == 5) out.measurements5 = out.track_measurements, out.views5 = bound_frames.size();
       if (keeper_frames == 10) out.at10 = latest, out.bound10 = bound();
     }
   }
@@ -205,6 +211,7 @@ Errors run(const sim::Kick& kick, const RunOptions& o, std::mt19937* rng,
   if (found) latest = e;
   out.last = latest;
   out.bound_last = bound();
+  out.absorbed = fusion.manager().counters().tracks_absorbed;
   EXPECT_EQ(fusion.counters().frames_late, 0u);
   return out;
 }
@@ -215,16 +222,20 @@ struct Summary {
   double nees_state = 0.0, nees_landing = 0.0;  ///< means over the runs, at the last frame
   int nees_runs = 0;
   double bound5 = 0.0, bound10 = 0.0, bound_last = 0.0;  ///< RMS of the landing bound over the runs
+  int complete5 = 0;  ///< runs whose track held every view of the ball at 5 frames
+  int absorbed = 0;   ///< runs where the ball's track took a track the other robot's view had started
 };
 
+// Runs lobs drawn from seed 16, or the same lob (fixed_kick) with new noise each run.
 Summary monte_carlo(const RunOptions& options, int runs, const char* label,
-                    const sim::RobotMotion& keeper = sim::static_robot()) {
+                    const sim::RobotMotion& keeper = sim::static_robot(),
+                    const sim::Kick* fixed_kick = nullptr) {
   std::mt19937 rng(16);
   Summary s;
   double s5 = 0.0, s10 = 0.0, sl = 0.0, b5 = 0.0, b10 = 0.0, bl = 0.0;
   int nl = 0, nb5 = 0, nb10 = 0, nbl = 0;
   for (int i = 0; i < runs; ++i) {
-    const sim::Kick kick = lob(rng, options.cd_from_prior);
+    const sim::Kick kick = fixed_kick ? *fixed_kick : lob(rng, options.cd_from_prior);
     const Errors e = run(kick, options, &rng, keeper);
     if (e.bound5) ++nb5, b5 += *e.bound5 * *e.bound5;
     if (e.bound10) ++nb10, b10 += *e.bound10 * *e.bound10;
@@ -235,10 +246,12 @@ Summary monte_carlo(const RunOptions& options, int runs, const char* label,
       s.nees_landing += *e.nees_landing;
     }
     if (std::getenv("TEAM_VERBOSE"))
-      std::printf("  run %d: %.3f %.3f %.3f (bound %.3f %.3f %.3f)\n", i, e.at5.value_or(-1),
+      std::printf("  run %d: %.3f %.3f %.3f (bound %.3f %.3f %.3f) views %d/%zu\n", i, e.at5.value_or(-1),
                   e.at10.value_or(-1), e.last.value_or(-1), e.bound5.value_or(-1), e.bound10.value_or(-1),
-                  e.bound_last.value_or(-1));
+                  e.bound_last.value_or(-1), e.measurements5, e.views5);
     ++s.runs;
+    if (e.at5 && e.measurements5 == static_cast<int>(e.views5)) ++s.complete5;
+    if (e.absorbed > 0) ++s.absorbed;
     if (e.at5) ++s.tracked5, s5 += *e.at5 * *e.at5;
     if (e.at10) ++s.tracked10, s10 += *e.at10 * *e.at10;
     if (e.last) ++nl, sl += *e.last * *e.last;
@@ -251,7 +264,7 @@ Summary monte_carlo(const RunOptions& options, int runs, const char* label,
   s.bound10 = nb10 ? std::sqrt(b10 / nb10) : NAN;
   s.bound_last = nbl ? std::sqrt(bl / nbl) : NAN;
   std::printf(
-      "[%s] %d runs: landing RMS after 5 frames %.3f m (%d tracked), after 10 %.3f m (%d), last %.3f m; "
+      "[%s] %d runs: landing RMS after 5 frames %.3f m (%d tracked), after 10 %.4f m (%d), last %.3f m; "
       "bound %.3f / %.3f / %.3f m; mean NEES at the last frame: state %.2f (6), landing %.2f (2)\n",
       label, s.runs, s.rms5, s.tracked5, s.rms10, s.tracked10, s.rms_last, s.bound5, s.bound10, s.bound_last,
       s.nees_state, s.nees_landing);
@@ -268,24 +281,46 @@ RunOptions alone() {
 // WHEN both robots' frames are fused, and the keeper's alone
 // THEN the team tracks every lob within 5 frames (the keeper alone: 2 of 20) and its landing error is far
 // below the keeper's early in the flight (range from two bearings instead of one camera's apparent radius),
-// within 1.5x the team's bound (Cd known: the lobs' 0.28 is near the prior's mean) from 10 frames on.
-// Measured (seed 16, 20 lobs): RMS after 5 frames 0.182 m, after 10 0.051 m, last frame 0.004 m, bound
+// within 1.5x the team's bound (Cd known: the lobs' 0.28 is near the prior's mean). The side robot's first
+// views start a track of their own (an unfitted track gates on one camera's bearings); the keeper's track
+// takes them once it is fitted, so that by 5 frames it holds every view of the ball.
+// Measured (seed 16, 20 lobs): RMS after 5 frames 0.127 m, after 10 0.0503 m, last frame 0.004 m, bound
 // 0.128 / 0.043 / 0.004 m; the keeper alone 3.443 m (2 tracked) / 0.548 m / 0.024 m, bound 3.012 / 0.674 /
-// 0.027 m. Issue 16 asks for 0.15 / 0.05 / 0.02 m.
+// 0.027 m. Issue 16 asks for 0.15 / 0.05 / 0.02 m. Without the side robot's first views: 0.182 / 0.051 m.
 TEST(TeamFusion, TwoRobotsBeatOneEarlyInTheFlight) {
   const Summary keeper = monte_carlo(alone(), 20, "keeper alone");
   const Summary team = monte_carlo(RunOptions{}, 20, "two robots");
   EXPECT_EQ(team.tracked5, team.runs);
+  EXPECT_EQ(team.complete5, team.runs);
+  EXPECT_EQ(team.absorbed, team.runs);
   EXPECT_LE(keeper.tracked5, team.runs / 2);
   EXPECT_EQ(team.tracked10, team.runs);
-  // A few lobs dominate each RMS: the limits are issue 16's, with room at 5 and 10 frames.
-  EXPECT_LE(team.rms5, 0.30);
-  EXPECT_LE(team.rms10, 0.075);
+  EXPECT_LE(team.rms5, 0.15);
+  // 0.0503 m: at 10 frames Cd is what is left, the estimator's 1.17x of the bound with Cd known.
+  EXPECT_LE(team.rms10, 0.055);
   EXPECT_LE(team.rms_last, 0.02);
   EXPECT_LT(team.rms10, 0.2 * keeper.rms10);
-  EXPECT_LE(team.rms5, 2.0 * team.bound5);
+  EXPECT_LE(team.rms5, 1.5 * team.bound5);
   EXPECT_LE(team.rms10, 1.5 * team.bound10);
   EXPECT_LE(team.rms_last, 1.5 * team.bound_last);
+}
+
+// GIVEN one lob seen by both robots, with new noise in each of 100 runs
+// THEN the fused fit at 5 frames is efficient: its RMS is within 15 % of the bound (Cd known), where the
+// fit without the side robot's first three views was 1.9x its bound.
+// Measured: 0.115 m against a bound of 0.128 m; at 10 frames 0.064 m against 0.043 m with Cd known and
+// 0.100 m with Cd unknown (its prior): Cd, not the fit, is what limits the 10-frame figure (with Cd known to
+// the estimator its 10-frame RMS is at the bound, 0.90-1.07x over six lobs).
+TEST(TeamFusion, FusedFitIsEfficientAtFiveFrames) {
+  std::mt19937 kicks(99);
+  sim::Kick kick;
+  for (int i = 0; i < 4; ++i) kick = lob(kicks, false);
+  const Summary s = monte_carlo(RunOptions{}, 100, "one lob, 100 noise draws", sim::static_robot(), &kick);
+  // Two draws are inconsistent at the fit's 0.999 cost test (several 2-3 sigma errors in the first
+  // frames): the side robot's first views stay out of the keeper's fit.
+  EXPECT_GE(s.complete5, s.runs - 3);
+  EXPECT_LE(s.rms5, 1.15 * s.bound5);
+  EXPECT_GE(s.rms5, 0.7 * s.bound5);  // an RMS far below the bound would be a wrong bound
 }
 
 // Two-sided 95 % band of the mean of n NEES values of dof dimensions each.
@@ -298,9 +333,9 @@ std::pair<double, double> nees_band(int dof, int n) {
 // THEN the fused track stays consistent: the mean NEES of its state and of its landing point at the last
 // frame is inside the 95 % chi-square band, where the same errors unmodelled give an NEES in the thousands;
 // and the landing errors are within 1.5x the bound with those errors unknown.
-// Measured (40 lobs): RMS 0.297 / 0.124 / 0.048 m after 5 / 10 frames / last, bound 0.211 / 0.116 / 0.046 m;
-// mean NEES of the state 5.20 (band 4.97-7.12), of the landing point 1.86 (1.43-2.67). Unmodelled: 1.794 /
-// 0.131 / 0.090 m, NEES 4972.
+// Measured (40 lobs): RMS 0.220 / 0.121 / 0.049 m after 5 / 10 frames / last, bound 0.211 / 0.116 / 0.046 m;
+// mean NEES of the state 4.99 (band 4.97-7.12), of the landing point 1.85 (1.43-2.67). Unmodelled: 1.779 /
+// 0.132 / 0.089 m, NEES 5024.
 // Issue 16's "at most 2x the limits" (0.30 / 0.10 / 0.04 m) is below the bound itself at 10 frames and last:
 // no estimator reaches it with these errors.
 TEST(TeamFusion, PoseErrorsKeepTheFusedTrackConsistent) {
@@ -323,15 +358,16 @@ TEST(TeamFusion, PoseErrorsKeepTheFusedTrackConsistent) {
   EXPECT_GT(unmodelled.nees_state, 10 * hi6);
   EXPECT_EQ(modelled.tracked5, runs);
   EXPECT_LE(modelled.rms5, 1.5 * modelled.bound5);
+  EXPECT_LE(modelled.rms5, 2.0 * 0.15);  // issue 16: at most 2x the limits; 10 frames and last cannot be
   EXPECT_LE(modelled.rms10, 1.5 * modelled.bound10);
   EXPECT_LE(modelled.rms_last, 1.5 * modelled.bound_last);
   EXPECT_LT(modelled.rms_last, unmodelled.rms_last);
 }
 
 // GIVEN the side robot's clock off by 0, 2 and 5 ms (not configured)
-// THEN the landing errors grow with it (a 5 ms offset is 4 cm of ball travel at 9 m/s): measured 0.182 /
-// 0.051 / 0.004 m, 0.191 / 0.052 / 0.008 m and 0.230 / 0.055 / 0.018 m after 5 / 10 frames / last; the NEES
-// at the last frame 4.5, 47 and 275 (an offset is not in the covariance: configure it, clock_offsets_s).
+// THEN the landing errors grow with it (a 5 ms offset is 4 cm of ball travel at 9 m/s): measured 0.127 /
+// 0.050 / 0.004 m, 0.130 / 0.051 / 0.008 m and 0.136 / 0.052 / 0.017 m after 5 / 10 frames / last; the NEES
+// at the last frame 4.7, 53 and 303 (an offset is not in the covariance: configure it, clock_offsets_s).
 TEST(TeamFusion, LandingErrorAgainstClockOffsets) {
   double last[3] = {0, 0, 0};
   const double offsets_ms[3] = {0.0, 2.0, 5.0};
@@ -348,13 +384,14 @@ TEST(TeamFusion, LandingErrorAgainstClockOffsets) {
 }
 
 // GIVEN the keeper driving while the side robot stands
-// THEN the fused track meets the limits of a still keeper's (measured 0.189 / 0.053 / 0.004 m, bound 0.131 /
+// THEN the fused track meets the limits of a still keeper's (measured 0.131 / 0.0510 / 0.004 m, bound 0.131 /
 // 0.044 / 0.004 m).
 TEST(TeamFusion, DrivingKeeperAndSideRobot) {
   const Summary team = monte_carlo(RunOptions{}, 20, "driving keeper + side robot", sim::moving_robot());
   EXPECT_EQ(team.tracked5, team.runs);
-  EXPECT_LE(team.rms5, 0.30);
-  EXPECT_LE(team.rms10, 0.075);
+  EXPECT_EQ(team.complete5, team.runs);
+  EXPECT_LE(team.rms5, 0.15);
+  EXPECT_LE(team.rms10, 0.055);
   EXPECT_LE(team.rms_last, 0.02);
 }
 

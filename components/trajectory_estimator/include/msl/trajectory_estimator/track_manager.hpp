@@ -87,6 +87,7 @@ struct ManagerCounters {
   std::uint64_t tracks_evicted_budget = 0;   ///< an unfitted track removed to make room for a new one
   std::uint64_t clutter_forgotten = 0;       ///< rejected tracks dropped beyond max_clutter
   std::uint64_t tracks_merged = 0;           ///< a fitted track removed as the duplicate of an older one
+  std::uint64_t tracks_absorbed = 0;         ///< a track of another view of a ball, merged into one fit
   std::uint64_t ekf_updates = 0;
   std::uint64_t ekf_gated = 0;             ///< associated but NIS above the EKF gate
   std::uint64_t segments_from_nis = 0;     ///< new segment after repeated large NIS (kick, collision)
@@ -202,6 +203,7 @@ class TrackManager {
 
   void update_track(Track& t, const Measurement& m, const Frame& frame, FrameOutput* out);
   void try_ml(Track& t, const Frame& frame, FrameOutput* out);
+  Track& absorb_other_views(Track& t, const Frame& frame, FrameOutput* out);
   void reject(Track& t, const Rejection& r, TimeNs stamp, FrameOutput* out);
   void start_ekf(Track& t, TimeNs stamp, const std::string& why, FrameOutput* out);
   EkfUpdateResult ekf_update(Track& t, const Measurement& m, FrameOutput* out);
