@@ -501,6 +501,7 @@ bool Node::spin_once(std::chrono::nanoseconds timeout) {
                                                        static_cast<uint32_t>(wait.count() % 1000000000)));
   // Drain every reader, not only the triggered ones: cheap, and no sample waits for the next wake-up.
   now = std::chrono::steady_clock::now();
+  std::size_t taken = 0;
   for (auto& s : subscriptions_) {
     dds::SubscriptionMatchedStatus status;
     if (s->reader->get_subscription_matched_status(status) == ReturnCode_t::RETCODE_OK) {
@@ -508,8 +509,11 @@ bool Node::spin_once(std::chrono::nanoseconds timeout) {
       s->writers_matched = status.total_count;
       s->writers_now = status.current_count;
     }
-    if (s->drain() > 0) s->last_sample = now;
+    const std::size_t n = s->drain();
+    if (n > 0) s->last_sample = now;
+    taken += n;
   }
+  if (taken > 0 && drained_) drained_();
   recover_stuck_participant();
   now = std::chrono::steady_clock::now();
   for (auto& t : timers_) {

@@ -94,9 +94,6 @@ NavFuserNode::NavFuserNode(runtime::Node& node, const NavFuserNodeParams& params
           return;
         }
         fuser_.add_joints(*sample);
-        outputs_.clear();
-        fuser_.process(&outputs_);
-        publish(outputs_);
       });
   node_.create_subscription<sensor_msgs::msg::ImuPubSubType>(
       topics::kImu, [this](const sensor_msgs::msg::Imu& msg, const runtime::SampleMeta&) {
@@ -107,10 +104,14 @@ NavFuserNode::NavFuserNode(runtime::Node& node, const NavFuserNodeParams& params
         s.accel_mps2 = Eigen::Vector3d(msg.linear_acceleration().x(), msg.linear_acceleration().y(),
                                        msg.linear_acceleration().z());
         fuser_.add_imu(s);
-        outputs_.clear();
-        fuser_.process(&outputs_);
-        publish(outputs_);
       });
+  // Fused once both streams' samples of this wake-up are in: drained one topic after the other, a backlog of
+  // wheel samples alone would move the reorder window past the IMU samples still waiting in their reader.
+  node_.set_drained_callback([this] {
+    outputs_.clear();
+    fuser_.process(&outputs_);
+    publish(outputs_);
+  });
   node_.create_timer(1.0, [this] { update_diagnostics(); });
   // Healthy = ready to work (configured and subscribed): a source that starts after its consumers (a player
   // waiting for the pipeline) would otherwise deadlock with them.

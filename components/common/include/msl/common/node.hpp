@@ -208,6 +208,11 @@ class Node {
 
   /// Calls `callback` on the node thread every `period_s` seconds (wall clock), first after one period.
   void create_timer(double period_s, std::function<void()> callback);
+  /// Calls `callback` once per wake-up after every subscription was drained, when any sample was taken.
+  /// Readers are drained one after the other: a node that fuses several streams in stamp order takes their
+  /// samples in the callbacks and fuses here, so that after a stall (the node descheduled for 100 ms) one
+  /// stream's backlog does not run ahead of the others'.
+  void set_drained_callback(std::function<void()> callback) { drained_ = std::move(callback); }
 
   /// Serves subscriptions and timers until request_shutdown(); then publishes a final diagnostics status.
   void spin();
@@ -317,6 +322,7 @@ class Node {
   eprosima::fastdds::dds::GuardCondition wake_;
   std::vector<std::unique_ptr<Subscription>> subscriptions_;
   std::vector<Timer> timers_;
+  std::function<void()> drained_;
   struct DiagnosticsWriter;
   std::unique_ptr<DiagnosticsWriter> diagnostics_writer_;
   eprosima::fastdds::dds::DataWriter* graph_writer_ = nullptr;
