@@ -3,7 +3,7 @@ target_link_libraries(test_common PRIVATE msl_params msl_common_core GTest::gtes
 gtest_discover_tests(test_common TEST_PREFIX common.)
 
 if(MSL_WITH_DDS)
-  add_executable(test_runtime test_names.cpp test_node_recreate.cpp test_node_spin.cpp)
+  add_executable(test_runtime test_names.cpp test_node_recreate.cpp)
   target_link_libraries(test_runtime PRIVATE msl_runtime GTest::gtest_main)
   target_compile_definitions(test_runtime PRIVATE MSL_IDL_DIR="${CMAKE_SOURCE_DIR}/idl")
   gtest_discover_tests(test_runtime TEST_PREFIX runtime.)

@@ -81,6 +81,9 @@ struct RunOptions {
   // Cd of the lobs from the estimator's prior, and the bound with Cd unknown (its prior); else Cd 0.28, near
   // the prior's mean, and the bound with Cd known (the prior would not be a valid bound on that set).
   bool cd_from_prior = false;
+  // The match ball's Cd measured beforehand, to this sigma: the estimator's prior has it, its mean one sigma
+  // above the lobs' true Cd (0: the shipped prior of footballs in general, 0.3 +- 0.1).
+  double calibrated_cd_sigma = 0.0;
 };
 
 struct PoseError {
@@ -136,6 +139,10 @@ Errors run(const sim::Kick& kick, const RunOptions& o, std::mt19937* rng,
   const sim::RobotMotion side = side_robot();
   TeamParams params = two_robots();
   params.latency_s = 0.05;
+  if (o.calibrated_cd_sigma > 0.0) {
+    params.estimator.physics.drag_coefficient = kick.physics.drag_coefficient + o.calibrated_cd_sigma;
+    params.estimator.physics.drag_coefficient_sigma = o.calibrated_cd_sigma;
+  }
   TeamFusion fusion(params);
   Errors out;
   PoseError pose_error[2];
@@ -321,6 +328,20 @@ TEST(TeamFusion, FusedFitIsEfficientAtFiveFrames) {
   EXPECT_GE(s.complete5, s.runs - 3);
   EXPECT_LE(s.rms5, 1.15 * s.bound5);
   EXPECT_GE(s.rms5, 0.7 * s.bound5);  // an RMS far below the bound would be a wrong bound
+}
+
+// GIVEN the lobs above, with the ball's Cd measured beforehand to 0.02 (the configured mean 0.02 off)
+// THEN the 10-frame figure is within issue 16's 0.05 m: with the shipped prior (0.3 +- 0.1, any football) the
+// lobs' Cd is what is left to learn at 10 frames. Measured: 0.127 / 0.0503 / 0.004 m with the shipped prior;
+// calibrated 0.123 / 0.0419 / 0.004 m (bound with Cd known 0.128 / 0.043 / 0.004 m).
+TEST(TeamFusion, ACalibratedBallMeetsTheTenFrameLimit) {
+  RunOptions o;
+  o.calibrated_cd_sigma = 0.02;
+  const Summary team = monte_carlo(o, 20, "two robots, ball Cd calibrated to 0.02");
+  EXPECT_EQ(team.tracked10, team.runs);
+  EXPECT_LE(team.rms5, 0.15);
+  EXPECT_LE(team.rms10, 0.05);
+  EXPECT_LE(team.rms_last, 0.02);
 }
 
 // Two-sided 95 % band of the mean of n NEES values of dof dimensions each.
