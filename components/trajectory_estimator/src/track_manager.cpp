@@ -229,6 +229,18 @@ TrackManager::Frame TrackManager::measure(TimeNs stamp, const geometry::Pose3& c
   return f;
 }
 
+TrackPrediction TrackManager::predict_measurement(const Track& t, std::size_t index, TimeNs stamp,
+                                                  const Eigen::Vector3d& camera) const {
+  const StateEstimate e = track_estimate(t, stamp);
+  const Eigen::Matrix3d h = measurement_jacobian(e.state.head<3>(), camera);
+  TrackPrediction p;
+  p.track = index;
+  p.h = measurement_function(e.state.head<3>(), camera);
+  p.hph = h * e.covariance.topLeftCorner<3, 3>() * h.transpose() +
+          stamp_covariance(e.state.head<3>(), e.state.tail<3>(), camera, params_.measurement.stamp_sigma_s);
+  return p;
+}
+
 std::vector<TrackPrediction> TrackManager::predict(const Frame& frame, FrameOutput* out) {
   std::vector<TrackPrediction> predictions;
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
@@ -236,15 +248,7 @@ std::vector<TrackPrediction> TrackManager::predict(const Frame& frame, FrameOutp
     if (t.is_clutter() || t.phase == TrackPhase::kLost) continue;
     if (t.phase == TrackPhase::kEkf) maybe_bounce(t, frame.stamp, out);
     if (!t.ekf && !t.ml && !t.pending) continue;  // unfitted: gated on its recent measurements instead
-    const StateEstimate e = track_estimate(t, frame.stamp);
-    if (!e.state.allFinite()) continue;
-    const Eigen::Vector3d& c = frame.pose.translation;
-    const Eigen::Matrix3d h = measurement_jacobian(e.state.head<3>(), c);
-    TrackPrediction p;
-    p.track = i;
-    p.h = measurement_function(e.state.head<3>(), c);
-    p.hph = h * e.covariance.topLeftCorner<3, 3>() * h.transpose() +
-            stamp_covariance(e.state.head<3>(), e.state.tail<3>(), c, params_.measurement.stamp_sigma_s);
+    const TrackPrediction p = predict_measurement(t, i, frame.stamp, frame.pose.translation);
     if (p.h.allFinite() && p.hph.allFinite()) predictions.push_back(p);
   }
   return predictions;
@@ -556,13 +560,8 @@ TrackManager::Track& TrackManager::absorb_other_views(Track& t, const Frame& fra
       const bool same_frame =
           std::any_of(fitted.segment_measurements.begin(), fitted.segment_measurements.end(),
                       [&](const Measurement& o) { return o.stamp == m.stamp; });
-      const StateEstimate e = track_estimate(fitted, m.stamp);
-      const Eigen::Matrix3d h = measurement_jacobian(e.state.head<3>(), m.camera_position);
-      const Eigen::Matrix3d hph = h * e.covariance.topLeftCorner<3, 3>() * h.transpose() +
-                                  stamp_covariance(e.state.head<3>(), e.state.tail<3>(), m.camera_position,
-                                                   params_.measurement.stamp_sigma_s);
-      const Innovation in =
-          innovation(m.z, m.covariance, measurement_function(e.state.head<3>(), m.camera_position), hph);
+      const TrackPrediction p = predict_measurement(fitted, 0, m.stamp, m.camera_position);
+      const Innovation in = innovation(m.z, m.covariance, p.h, p.hph);
       if (same_frame || !(in.nis <= association_gate_)) {
         inside = false;
         break;

@@ -196,6 +196,9 @@ class TrackManager {
                 const std::vector<BallCandidate>& candidates, double yaw_rate, const PoseBias& pose_bias,
                 FrameOutput* out) const;
   std::vector<TrackPrediction> predict(const Frame& frame, FrameOutput* out);
+  /// Track `t` (index in tracks_) seen from `camera` at `stamp`: predicted measurement and H P H^T.
+  TrackPrediction predict_measurement(const Track& t, std::size_t index, TimeNs stamp,
+                                      const Eigen::Vector3d& camera) const;
   std::vector<int> associate(const Frame& frame, const std::vector<TrackPrediction>& predictions) const;
   void update(const Frame& frame, const std::vector<int>& assignment, FrameOutput* out);
   void merge_duplicates(TimeNs stamp, FrameOutput* out);
