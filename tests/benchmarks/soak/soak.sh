@@ -2,11 +2,13 @@
 # Soak (a benchmark, not a test): the sim deployment on a scenario that kicks every 4.5 s for MINUTES (the six
 # kicks of tests/integration/faults/data/kick_series.yaml, repeated), while a sampler records RSS, CPU time and
 # open file descriptors of every process once a second. Prints per process the RSS growth per hour after the
-# warm-up (least squares over the samples), the CPU share and the fd range; the frames dropped or missed; and the
+# warm-up (least squares over the samples), of all of it and of its private part (RssAnon, where a leak shows:
+# the rest is mapped files and the shared-memory segments of Fast DDS, whose pages a reader maps as it first
+# reads from them), the CPU share and the fd range; the frames dropped or missed; and the
 # landing errors of every kick (sim_report's flight table) by tenth of the run, to show they do not drift.
 #   tests/benchmarks/soak/soak.sh build/release/bin [MINUTES=10] [OUT_DIR] [DOMAIN=58]
 # (ctest -R soak_smoke runs it for half a minute.)
-# OUT_DIR keeps samples.csv (t_s,name,pid,rss_kb,cpu_ticks,fds), flights.txt, launch.log and the recording.
+# OUT_DIR keeps samples.csv (t_s,name,pid,rss_kb,cpu_ticks,fds,anon_kb,shmem_kb), flights.txt, launch.log and the recording.
 set -euo pipefail
 BIN=$(cd "$1" && pwd)
 MINUTES=${2:-10}
@@ -41,18 +43,19 @@ echo "soak: $MINUTES min, $kicks kicks, domain $DOMAIN, output $OUT"
 launch_pid=$!
 trap 'kill -INT $launch_pid 2>/dev/null || true' INT TERM
 start=$(date +%s)
-echo "t_s,name,pid,rss_kb,cpu_ticks,fds" >"$OUT/samples.csv"
+echo "t_s,name,pid,rss_kb,cpu_ticks,fds,anon_kb,shmem_kb" >"$OUT/samples.csv"
 while kill -0 "$launch_pid" 2>/dev/null; do
   t=$(($(date +%s) - start))
   for pid in $(pgrep -f "node.domain_id=$DOMAIN( |$)" || true); do
     [ -r "/proc/$pid/stat" ] || continue
     name=$(awk '/^Name:/ { print $2 }' "/proc/$pid/status" 2>/dev/null) || continue
-    rss=$(awk '/^VmRSS:/ { print $2 }' "/proc/$pid/status" 2>/dev/null) || continue
+    read -r rss anon shmem < <(awk '/^VmRSS:/ { r = $2 } /^RssAnon:/ { a = $2 } /^RssShmem:/ { s = $2 }
+      END { print r, a, s }' "/proc/$pid/status" 2>/dev/null) || continue
     # utime + stime: fields 14 and 15, after the ")" that ends the command name.
     ticks=$(sed -E 's/^.*\) //' "/proc/$pid/stat" 2>/dev/null | awk '{ print $12 + $13 }') || continue
     # A process that ends between these reads fails find: under pipefail that must skip it, not end the soak.
     fds=$(find "/proc/$pid/fd" -mindepth 1 -maxdepth 1 2>/dev/null | wc -l) || continue
-    [ -n "$name" ] && [ -n "$rss" ] && echo "$t,$name,$pid,$rss,$ticks,$fds" >>"$OUT/samples.csv"
+    [ -n "$name" ] && [ -n "$rss" ] && echo "$t,$name,$pid,$rss,$ticks,$fds,$anon,$shmem" >>"$OUT/samples.csv"
   done
   sleep 1
 done
@@ -61,21 +64,28 @@ elapsed=$(($(date +%s) - start))
 echo "soak: the deployment ended with status $status after $elapsed s"
 
 echo
-echo "process (pid): RSS after warm-up -> end [MB], growth [MB/h] (least squares from ${WARMUP_S} s), CPU [% of a core], fds min-max"
+echo "process (pid): RSS after warm-up -> end [MB], growth [MB/h] (least squares from ${WARMUP_S} s); the same of its"
+echo "private part (RssAnon); shared memory at the end [MB]; CPU [% of a core]; fds min-max"
 hz=$(getconf CLK_TCK)
 awk -F, -v w="$WARMUP_S" -v hz="$hz" 'NR > 1 {
     k = $2 " (" $3 ")"
     if (!(k in first_t)) { first_t[k] = $1; first_c[k] = $5; fmin[k] = $6 }
-    last_t[k] = $1; last_c[k] = $5; last_r[k] = $4
+    last_t[k] = $1; last_c[k] = $5; last_r[k] = $4; last_a[k] = $7; last_s[k] = $8
     if ($6 < fmin[k]) fmin[k] = $6; if ($6 > fmax[k]) fmax[k] = $6
-    if ($1 >= w) { n[k]++; sx[k] += $1; sy[k] += $4; sxx[k] += $1 * $1; sxy[k] += $1 * $4; if (!(k in warm_r)) warm_r[k] = $4 }
+    if ($1 >= w) {
+      n[k]++; sx[k] += $1; sxx[k] += $1 * $1; sy[k] += $4; sxy[k] += $1 * $4; sa[k] += $7; sxa[k] += $1 * $7
+      if (!(k in warm_r)) { warm_r[k] = $4; warm_a[k] = $7 }
+    }
+  }
+  function slope(k, sy_, sxy_) {
+    return (n[k] > 2) ? (n[k] * sxy_ - sx[k] * sy_) / (n[k] * sxx[k] - sx[k] * sx[k]) * 3600 / 1024 : 0
   }
   END { for (k in first_t) {
-      slope = (n[k] > 2) ? (n[k] * sxy[k] - sx[k] * sy[k]) / (n[k] * sxx[k] - sx[k] * sx[k]) : 0
       span = last_t[k] - first_t[k]
       cpu = span > 0 ? 100 * (last_c[k] - first_c[k]) / hz / span : 0
-      printf "  %-32s %7.1f -> %7.1f   %+8.2f   %5.1f   %d-%d\n", k, warm_r[k] / 1024, last_r[k] / 1024,
-             slope * 3600 / 1024, cpu, fmin[k], fmax[k] } }' "$OUT/samples.csv" | sort
+      printf "  %-26s %6.1f -> %6.1f %+7.2f   private %6.1f -> %6.1f %+7.2f   shared %6.1f   %5.1f   %d-%d\n", k,
+             warm_r[k] / 1024, last_r[k] / 1024, slope(k, sy[k], sxy[k]), warm_a[k] / 1024, last_a[k] / 1024,
+             slope(k, sa[k], sxa[k]), last_s[k] / 1024, cpu, fmin[k], fmax[k] } }' "$OUT/samples.csv" | sort
 
 echo
 grep -E "camera_driver: published|ball_detector: processed|trajectory_estimator\].*frames .* processed|recorder\].*(wrote|messages)" \
