@@ -352,6 +352,23 @@ TEST(TeamFusion, ACalibratedBallMeetsTheTenFrameLimit) {
   EXPECT_LE(team.rms_last, 0.02);
 }
 
+// GIVEN lobs whose Cd is drawn from the estimator's prior (any football: 0.3 +- 0.1)
+// THEN the fused track is at the Bayesian bound with Cd unknown, which is above issue 16's 0.15 / 0.05 m at 5
+// and 10 frames: no estimator meets those limits for a ball of unknown Cd, only for one whose Cd is known
+// (ACalibratedBallMeetsTheTenFrameLimit). Measured (100 lobs): 0.171 / 0.083 / 0.005 m after 5 / 10 frames /
+// last, bound 0.194 / 0.100 / 0.004 m; over 800 (TEAM_SEED=1..7 and 16) 0.181 / 0.093 / 0.005 m, bound 0.195
+// / 0.100 / 0.004 m.
+TEST(TeamFusion, ABallOfUnknownCdIsTrackedAtTheBayesianBound) {
+  RunOptions o;
+  o.cd_from_prior = true;
+  const Summary team = monte_carlo(o, 100, "two robots, Cd from the prior");
+  EXPECT_EQ(team.tracked10, team.runs);
+  EXPECT_LE(team.rms5, 1.15 * team.bound5);
+  EXPECT_LE(team.rms10, 1.15 * team.bound10);
+  EXPECT_GE(team.rms10, 0.7 * team.bound10);  // far below would be a wrong bound
+  EXPECT_GT(team.bound10, 0.05);
+}
+
 // Two-sided 95 % band of the mean of n NEES values of dof dimensions each.
 std::pair<double, double> nees_band(int dof, int n) {
   return {te::chi_square_quantile(0.025, dof * n) / n, te::chi_square_quantile(0.975, dof * n) / n};
