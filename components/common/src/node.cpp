@@ -489,18 +489,9 @@ void Node::request_shutdown() {
   wake_.set_trigger_value(true);
 }
 
-bool Node::spin_once(std::chrono::nanoseconds timeout) {
-  if (!ok()) return false;
-  auto now = std::chrono::steady_clock::now();
-  auto deadline = now + timeout;
-  for (const auto& t : timers_) deadline = std::min(deadline, t.next);
-  const auto wait = std::max(std::chrono::nanoseconds(0),
-                             std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now));
-  dds::ConditionSeq active;
-  waitset_.wait(active, eprosima::fastrtps::Duration_t(static_cast<int32_t>(wait.count() / 1000000000),
-                                                       static_cast<uint32_t>(wait.count() % 1000000000)));
-  // Drain every reader, not only the triggered ones: cheap, and no sample waits for the next wake-up.
-  now = std::chrono::steady_clock::now();
+std::size_t Node::drain_subscriptions() {
+  // Every reader, not only the triggered ones: cheap, and no sample waits for the next wake-up.
+  const auto now = std::chrono::steady_clock::now();
   std::size_t taken = 0;
   for (auto& s : subscriptions_) {
     dds::SubscriptionMatchedStatus status;
@@ -513,7 +504,29 @@ bool Node::spin_once(std::chrono::nanoseconds timeout) {
     if (n > 0) s->last_sample = now;
     taken += n;
   }
-  if (taken > 0 && drained_) drained_();
+  return taken;
+}
+
+bool Node::spin_once(std::chrono::nanoseconds timeout) {
+  if (!ok()) return false;
+  auto now = std::chrono::steady_clock::now();
+  auto deadline = now + timeout;
+  for (const auto& t : timers_) deadline = std::min(deadline, t.next);
+  const auto wait = std::max(std::chrono::nanoseconds(0),
+                             std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now));
+  dds::ConditionSeq active;
+  waitset_.wait(active, eprosima::fastrtps::Duration_t(static_cast<int32_t>(wait.count() / 1000000000),
+                                                       static_cast<uint32_t>(wait.count() % 1000000000)));
+  const std::size_t taken = drain_subscriptions();
+  if (taken > 0 && drained_) {
+    // A sample that reached a reader after its turn (the node descheduled while it took another reader's
+    // backlog) would be fused only at the next wake-up, behind the other stream: take every reader again
+    // until a round finds them all empty.
+    constexpr int kMaxRounds = 16;
+    for (int round = 0; round < kMaxRounds && drain_subscriptions() > 0; ++round) {
+    }
+    drained_();
+  }
   recover_stuck_participant();
   now = std::chrono::steady_clock::now();
   for (auto& t : timers_) {

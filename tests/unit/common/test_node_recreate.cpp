@@ -1,7 +1,7 @@
 // Real DDS in one process (domain 119): a node that re-creates its participant (what it does when a peer's
 // DDS Security handshake is stuck, or a stream is) keeps its publishers and subscriptions working on the new
 // participant; when a stream that was flowing gets a new writer that sends nothing, the node re-creates it.
-// The drained callback of a node that takes two topics.
+// The drained callback of a node that takes two topics, also of samples that come while it takes them.
 #include <gtest/gtest.h>
 #include <msl_msgs/msg/BallStatePubSubTypes.h>
 
@@ -26,9 +26,10 @@ NodeOptions options_for(const std::string& name) {
   return o;
 }
 
-// Spins both nodes until `done` or 10 s; true when done.
-bool spin_until(Node& a, Node& b, const std::function<bool()>& done) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+// Spins both nodes until `done` or `limit`; true when done.
+bool spin_until(Node& a, Node& b, const std::function<bool()>& done,
+                std::chrono::milliseconds limit = std::chrono::seconds(10)) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
   while (!done() && std::chrono::steady_clock::now() < deadline) {
     a.spin_once(std::chrono::milliseconds(5));
     b.spin_once(std::chrono::milliseconds(5));
@@ -165,6 +166,53 @@ TEST(NodeSpin, TheDrainedCallbackRunsOnceEveryReaderWasTaken) {
   EXPECT_EQ(at_drained[0], std::make_pair(20, 20));
   receiver.spin_once(std::chrono::milliseconds(20));  // nothing new
   EXPECT_EQ(at_drained.size(), 1u);
+}
+
+// GIVEN a node that takes topic a, then topic b, and samples of a that arrive while b's backlog is taken (the
+// node descheduled between two readers)
+// WHEN it spins once
+// THEN its drained callback runs after those were taken too, not with a behind b until the next wake-up (the
+// nav fuser then rejected a's samples as out of order: 18 wheel intervals after a 0.2 s stall).
+TEST(NodeSpin, ASampleThatArrivesAfterItsReadersTurnIsTakenBeforeTheDrainedCallback) {
+  Node sender(options_for("late_sender"));
+  Node receiver(options_for("late_receiver"));
+  const msl::Qos qos{msl::Reliability::kReliable, msl::Durability::kVolatile, 50};
+  auto a = sender.create_publisher<msl_msgs::msg::BallStatePubSubType>("/test/late_a", qos);
+  auto b = sender.create_publisher<msl_msgs::msg::BallStatePubSubType>("/test/late_b", qos);
+  int taken_a = 0, taken_b = 0;
+  bool backlog = false, sent_late = false;
+  std::vector<std::pair<int, int>> at_drained;
+  receiver.create_subscription<msl_msgs::msg::BallStatePubSubType>(
+      "/test/late_a", qos,
+      [&](const msl_msgs::msg::BallState&, const msl::runtime::SampleMeta&) { ++taken_a; });
+  receiver.create_subscription<msl_msgs::msg::BallStatePubSubType>(
+      "/test/late_b", qos, [&](const msl_msgs::msg::BallState&, const msl::runtime::SampleMeta&) {
+        ++taken_b;
+        if (!backlog || sent_late) return;  // the first sample of b's backlog
+        sent_late = true;
+        for (int i = 0; i < 5; ++i) a->publish(msl_msgs::msg::BallState{});
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));  // they reach a's reader
+      });
+  receiver.set_drained_callback([&] { at_drained.emplace_back(taken_a, taken_b); });
+  msl_msgs::msg::BallState m;
+  // Matched once a sample of each has come through.
+  ASSERT_TRUE(spin_until(sender, receiver, [&] {
+    if (taken_a == 0) a->publish(m);
+    if (taken_b == 0) b->publish(m);
+    return taken_a > 0 && taken_b > 0;
+  }));
+  spin_until(
+      sender, receiver, [] { return false; }, std::chrono::milliseconds(300));
+  const int a0 = taken_a, b0 = taken_b;
+  at_drained.clear();
+  backlog = true;
+  for (int i = 0; i < 10; ++i) a->publish(m);
+  for (int i = 0; i < 10; ++i) b->publish(m);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // both backlogs are in the readers
+  receiver.spin_once(std::chrono::milliseconds(100));
+  ASSERT_TRUE(sent_late);
+  ASSERT_EQ(at_drained.size(), 1u);
+  EXPECT_EQ(at_drained[0], std::make_pair(a0 + 15, b0 + 10));
 }
 
 }  // namespace
