@@ -13,7 +13,7 @@ for name in msl_camera_driv msl_ball_detect msl_nav_fuser msl_trajectory_ msl_re
   ((n >= 10)) || fail "$n samples of $name in 30 s (one every 1-2 s)"
 done
 # Private (RssAnon) and shared memory are sampled too: a leak shows in the first.
-bad=$(awk -F, 'NR > 1 && !($7 > 0 && $7 <= $4 && $8 ~ /^[0-9]+$/)' "$out/samples.csv" | head -3)
+bad=$(awk -F, 'NR > 1 && !($7 > 0 && $7 <= $4 && $8 ~ /^[0-9]+$/) { print; if (++n == 3) exit }' "$out/samples.csv")
 [ -z "$bad" ] || fail "samples without private and shared memory: $bad"
 read -r judged kicks <<<"$(sed -nE 's/^flights judged: ([0-9]+) of ([0-9]+) kicks.*/\1 \2/p' "$out/report.txt")"
 ((${kicks:-0} >= 6 && ${judged:-0} == kicks)) || fail "${judged:-no} flights judged of ${kicks:-no} kicks"

@@ -297,14 +297,15 @@ RunOptions alone() {
 // Measured (seed 16, 100 lobs): RMS after 5 frames 0.145 m, after 10 0.064 m, last frame 0.004 m, bound
 // 0.131 / 0.044 / 0.004 m; the keeper alone (20 lobs) 3.443 m (2 tracked) / 0.548 m / 0.024 m, bound 3.012 /
 // 0.674 / 0.027 m. Issue 16 asks for 0.15 / 0.05 / 0.02 m: at 10 frames the lobs' Cd is what is left (the
-// estimator's own landing sigma there is about 0.09 m, with Cd +- 0.09): over 800 lobs (TEAM_SEED=1..40)
-// 0.136 / 0.062 / 0.004 m, bound 0.133 / 0.045 / 0.004 m; with Cd known 0.133 / 0.046 / 0.004 m.
+// estimator's own landing sigma there is about 0.09 m, with Cd +- 0.09). Over 800 lobs (TEAM_SEED=1..8):
+// 0.142 / 0.062 / 0.004 m, bound 0.133 / 0.045 / 0.004 m; of those 8 seeds' 100 lobs, one is above 0.15 m at
+// 5 frames (0.151).
 TEST(TeamFusion, TwoRobotsBeatOneEarlyInTheFlight) {
   const Summary keeper = monte_carlo(alone(), 20, "keeper alone");
   const Summary team = monte_carlo(RunOptions{}, 100, "two robots");
   EXPECT_EQ(team.tracked5, team.runs);
-  // One lob of the 100 (99 held every view): its first frames' pixel errors fail the joint fit's 0.999 cost
-  // test, as in FusedFitIsEfficientAtFiveFrames.
+  // One lob of the 100 neither held every view nor took the side robot's track: its first frames' pixel
+  // errors fail the joint fit's 0.999 cost test, as in FusedFitIsEfficientAtFiveFrames (2 of 100 there).
   EXPECT_GE(team.complete5, team.runs - 3);
   EXPECT_GE(team.absorbed, team.runs - 3);
   EXPECT_LE(keeper.tracked5, keeper.runs / 2);
@@ -337,11 +338,11 @@ TEST(TeamFusion, FusedFitIsEfficientAtFiveFrames) {
 }
 
 // GIVEN the lobs above, with the ball's Cd measured beforehand to 0.01 (the configured mean 0.01 off; the
-// estimator's Cd at the end of one such flight is +- 0.014, so a few recorded kicks give it)
+// estimator's Cd at the end of one such flight is about +- 0.015, so a few recorded kicks give it)
 // THEN the 10-frame figure is within issue 16's 0.05 m: with the shipped prior (0.3 +- 0.1, any football) the
 // lobs' Cd is what is left to learn at 10 frames. Measured (100 lobs): 0.145 / 0.064 / 0.004 m with the
 // shipped prior; calibrated 0.141 / 0.046 / 0.004 m (bound with Cd known 0.131 / 0.044 / 0.004 m). Over 800
-// lobs (TEAM_SEED=1..40) calibrated to 0.01: 0.047 m at 10 frames; to 0.02: 0.050 m; Cd known: 0.046 m.
+// lobs (TEAM_SEED=1..8): 0.141 / 0.047 / 0.004 m; 2 of those 8 seeds' 100 lobs are above 0.05 m (0.051).
 TEST(TeamFusion, ACalibratedBallMeetsTheTenFrameLimit) {
   RunOptions o;
   o.calibrated_cd_sigma = 0.01;
@@ -353,12 +354,12 @@ TEST(TeamFusion, ACalibratedBallMeetsTheTenFrameLimit) {
 }
 
 // GIVEN lobs whose Cd is drawn from the estimator's prior (any football: 0.3 +- 0.1)
-// THEN the fused track is at the Bayesian bound with Cd unknown, which is above issue 16's 0.15 / 0.05 m at 5
-// and 10 frames: no estimator meets those limits for a ball of unknown Cd, only for one whose Cd is known
-// (ACalibratedBallMeetsTheTenFrameLimit). Measured (100 lobs): 0.171 / 0.083 / 0.005 m after 5 / 10 frames /
-// last, bound 0.194 / 0.100 / 0.004 m; over 800 (TEAM_SEED=1..7 and 16) 0.181 / 0.093 / 0.005 m, bound 0.195
-// / 0.100 / 0.004 m.
-TEST(TeamFusion, ABallOfUnknownCdIsTrackedAtTheBayesianBound) {
+// THEN the fused track is near the bound with Cd unknown (each lob's, with the prior as information, averaged
+// over the lobs), which is above issue 16's 0.15 / 0.05 m at 5 and 10 frames: those limits hold for a ball
+// whose Cd is known (ACalibratedBallMeetsTheTenFrameLimit), not for one of unknown Cd. Measured (100 lobs):
+// 0.171 / 0.083 / 0.005 m after 5 / 10 frames / last, bound 0.194 / 0.100 / 0.004 m; over 800 (TEAM_SEED=1..7
+// and 16) 0.181 / 0.093 / 0.005 m, bound 0.195 / 0.100 / 0.004 m.
+TEST(TeamFusion, ABallOfUnknownCdIsTrackedNearItsBound) {
   RunOptions o;
   o.cd_from_prior = true;
   const Summary team = monte_carlo(o, 100, "two robots, Cd from the prior");
@@ -366,6 +367,7 @@ TEST(TeamFusion, ABallOfUnknownCdIsTrackedAtTheBayesianBound) {
   EXPECT_LE(team.rms5, 1.15 * team.bound5);
   EXPECT_LE(team.rms10, 1.15 * team.bound10);
   EXPECT_GE(team.rms10, 0.7 * team.bound10);  // far below would be a wrong bound
+  EXPECT_GT(team.bound5, 0.15);
   EXPECT_GT(team.bound10, 0.05);
 }
 
@@ -431,7 +433,8 @@ TEST(TeamFusion, LandingErrorAgainstClockOffsets) {
 
 // GIVEN the keeper driving while the side robot stands
 // THEN the fused track meets the limits of a still keeper's (measured, 100 lobs: 0.132 / 0.065 / 0.005 m,
-// bound 0.134 / 0.045 / 0.004 m; over 800 lobs, TEAM_SEED=1..40: 0.139 / 0.062 / 0.004 m).
+// bound 0.134 / 0.045 / 0.004 m; over 800 lobs, TEAM_SEED=1..8: 0.143 / 0.063 / 0.004 m, and 1 of those 8
+// seeds' 100 lobs above 0.15 m at 5 frames, 0.157).
 TEST(TeamFusion, DrivingKeeperAndSideRobot) {
   const Summary team = monte_carlo(RunOptions{}, 100, "driving keeper + side robot", sim::moving_robot());
   EXPECT_EQ(team.tracked5, team.runs);
