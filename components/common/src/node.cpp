@@ -523,7 +523,7 @@ bool Node::spin_once(std::chrono::nanoseconds timeout) {
     // backlog) would be fused only at the next wake-up, behind the other stream: take every reader again
     // until a round finds them all empty.
     constexpr int kMaxRounds = 16;
-    for (int round = 0; round < kMaxRounds && drain_subscriptions() > 0; ++round) {
+    for (int round = 0; round < kMaxRounds && ok() && drain_subscriptions() > 0; ++round) {
     }
     drained_();
   }

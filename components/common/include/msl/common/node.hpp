@@ -209,10 +209,10 @@ class Node {
   /// Calls `callback` on the node thread every `period_s` seconds (wall clock), first after one period.
   void create_timer(double period_s, std::function<void()> callback);
   /// Calls `callback` once per wake-up after every subscription was drained, when any sample was taken.
-  /// Readers are drained one after the other, and again until a round finds them all empty: a node that
-  /// fuses several streams in stamp order takes their samples in the callbacks and fuses here, so that after
-  /// a stall (the node descheduled for 100 ms, even between two readers) one stream's backlog does not run
-  /// ahead of the others'.
+  /// Readers are drained one after the other, and again until a round finds them all empty (at most 16
+  /// more rounds): a node that fuses several streams in stamp order takes their samples in the callbacks and
+  /// fuses here, so that after a stall (the node descheduled for 100 ms, even between two readers) one
+  /// stream's backlog does not run ahead of the others'.
   void set_drained_callback(std::function<void()> callback) { drained_ = std::move(callback); }
 
   /// Serves subscriptions and timers until request_shutdown(); then publishes a final diagnostics status.
@@ -306,7 +306,8 @@ class Node {
   /// recreate_participant() when a peer's DDS Security handshake is stuck or a stream is (see
   /// stream_timeout_s); checked once a second from spin_once, at most kMaxRecreations times in all.
   void recover_stuck_participant();
-  /// Takes every reader's samples into its callback; returns how many.
+  /// Takes every reader's samples into its callback and updates its matched writers and last sample time;
+  /// returns how many samples.
   std::size_t drain_subscriptions();
   /// Why the participant needs re-creating, or "" (each cause).
   std::string stuck_handshake(std::chrono::steady_clock::time_point now) const;
