@@ -8,6 +8,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <functional>
+#include <memory>
+#include <string>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -130,42 +132,54 @@ TEST(NodeRecreate, ARespawnedNodeRecreatesWhenAMatchedWriterSendsItNothing) {
   }
 }
 
+// A sender with topics a and b, and a receiver that takes a, then b (counting each; b's samples also go to
+// on_b) and records the counts at each drained callback.
+struct TwoTopics {
+  using Message = msl_msgs::msg::BallState;
+  TwoTopics(const std::string& prefix, std::function<void(TwoTopics&)> on_b = {})
+      : sender(options_for(prefix + "_sender")), receiver(options_for(prefix + "_receiver")) {
+    const msl::Qos qos{msl::Reliability::kReliable, msl::Durability::kVolatile, 50};
+    const std::string topic_a = "/test/" + prefix + "_a", topic_b = "/test/" + prefix + "_b";
+    a = sender.create_publisher<msl_msgs::msg::BallStatePubSubType>(topic_a, qos);
+    b = sender.create_publisher<msl_msgs::msg::BallStatePubSubType>(topic_b, qos);
+    receiver.create_subscription<msl_msgs::msg::BallStatePubSubType>(
+        topic_a, qos, [this](const Message&, const msl::runtime::SampleMeta&) { ++taken_a; });
+    receiver.create_subscription<msl_msgs::msg::BallStatePubSubType>(
+        topic_b, qos, [this, on_b](const Message&, const msl::runtime::SampleMeta&) {
+          ++taken_b;
+          if (on_b) on_b(*this);
+        });
+    receiver.set_drained_callback([this] { at_drained.emplace_back(taken_a, taken_b); });
+  }
+  Node sender, receiver;
+  std::shared_ptr<msl::runtime::Publisher<msl_msgs::msg::BallStatePubSubType>> a, b;
+  int taken_a = 0, taken_b = 0;
+  std::vector<std::pair<int, int>> at_drained;  // (taken_a, taken_b) seen by each drained callback
+};
+
 // GIVEN samples of two topics waiting in a node's readers (sent while it did not spin)
 // WHEN it spins
 // THEN its drained callback runs once both backlogs were taken, and not on a wake-up that took nothing.
 TEST(NodeSpin, TheDrainedCallbackRunsOnceEveryReaderWasTaken) {
-  Node sender(options_for("spin_sender"));
-  Node receiver(options_for("spin_receiver"));
-  const msl::Qos qos{msl::Reliability::kReliable, msl::Durability::kVolatile, 50};
-  auto a = sender.create_publisher<msl_msgs::msg::BallStatePubSubType>("/test/spin_a", qos);
-  auto b = sender.create_publisher<msl_msgs::msg::BallStatePubSubType>("/test/spin_b", qos);
-  int taken_a = 0, taken_b = 0;
-  std::vector<std::pair<int, int>> at_drained;  // (taken_a, taken_b) seen by each drained callback
-  receiver.create_subscription<msl_msgs::msg::BallStatePubSubType>(
-      "/test/spin_a", qos,
-      [&](const msl_msgs::msg::BallState&, const msl::runtime::SampleMeta&) { ++taken_a; });
-  receiver.create_subscription<msl_msgs::msg::BallStatePubSubType>(
-      "/test/spin_b", qos,
-      [&](const msl_msgs::msg::BallState&, const msl::runtime::SampleMeta&) { ++taken_b; });
-  receiver.set_drained_callback([&] { at_drained.emplace_back(taken_a, taken_b); });
+  TwoTopics t("spin");
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while ((a->matched() == 0 || b->matched() == 0) && std::chrono::steady_clock::now() < deadline) {
-    sender.spin_once(std::chrono::milliseconds(5));
-    receiver.spin_once(std::chrono::milliseconds(5));
+  while ((t.a->matched() == 0 || t.b->matched() == 0) && std::chrono::steady_clock::now() < deadline) {
+    t.sender.spin_once(std::chrono::milliseconds(5));
+    t.receiver.spin_once(std::chrono::milliseconds(5));
   }
-  ASSERT_GT(a->matched(), 0u);
-  ASSERT_GT(b->matched(), 0u);
+  ASSERT_GT(t.a->matched(), 0u);
+  ASSERT_GT(t.b->matched(), 0u);
   for (int i = 0; i < 20; ++i) {
-    msl_msgs::msg::BallState m;
-    a->publish(m);
-    b->publish(m);
+    TwoTopics::Message m;
+    t.a->publish(m);
+    t.b->publish(m);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // both backlogs are in the readers
-  receiver.spin_once(std::chrono::milliseconds(100));
-  ASSERT_EQ(at_drained.size(), 1u);
-  EXPECT_EQ(at_drained[0], std::make_pair(20, 20));
-  receiver.spin_once(std::chrono::milliseconds(20));  // nothing new
-  EXPECT_EQ(at_drained.size(), 1u);
+  t.receiver.spin_once(std::chrono::milliseconds(100));
+  ASSERT_EQ(t.at_drained.size(), 1u);
+  EXPECT_EQ(t.at_drained[0], std::make_pair(20, 20));
+  t.receiver.spin_once(std::chrono::milliseconds(20));  // nothing new
+  EXPECT_EQ(t.at_drained.size(), 1u);
 }
 
 // GIVEN a node that takes topic a, then topic b, and samples of a that arrive while b's backlog is taken (the
@@ -174,45 +188,32 @@ TEST(NodeSpin, TheDrainedCallbackRunsOnceEveryReaderWasTaken) {
 // THEN its drained callback runs after those were taken too, not with a behind b until the next wake-up (the
 // nav fuser then rejected a's samples as out of order: 18 wheel intervals after a 0.2 s stall).
 TEST(NodeSpin, ASampleThatArrivesAfterItsReadersTurnIsTakenBeforeTheDrainedCallback) {
-  Node sender(options_for("late_sender"));
-  Node receiver(options_for("late_receiver"));
-  const msl::Qos qos{msl::Reliability::kReliable, msl::Durability::kVolatile, 50};
-  auto a = sender.create_publisher<msl_msgs::msg::BallStatePubSubType>("/test/late_a", qos);
-  auto b = sender.create_publisher<msl_msgs::msg::BallStatePubSubType>("/test/late_b", qos);
-  int taken_a = 0, taken_b = 0;
   bool backlog = false, sent_late = false;
-  std::vector<std::pair<int, int>> at_drained;
-  receiver.create_subscription<msl_msgs::msg::BallStatePubSubType>(
-      "/test/late_a", qos,
-      [&](const msl_msgs::msg::BallState&, const msl::runtime::SampleMeta&) { ++taken_a; });
-  receiver.create_subscription<msl_msgs::msg::BallStatePubSubType>(
-      "/test/late_b", qos, [&](const msl_msgs::msg::BallState&, const msl::runtime::SampleMeta&) {
-        ++taken_b;
-        if (!backlog || sent_late) return;  // the first sample of b's backlog
-        sent_late = true;
-        for (int i = 0; i < 5; ++i) a->publish(msl_msgs::msg::BallState{});
-        std::this_thread::sleep_for(std::chrono::milliseconds(200));  // they reach a's reader
-      });
-  receiver.set_drained_callback([&] { at_drained.emplace_back(taken_a, taken_b); });
-  msl_msgs::msg::BallState m;
+  TwoTopics t("late", [&](TwoTopics& self) {
+    if (!backlog || sent_late) return;  // the first sample of b's backlog
+    sent_late = true;
+    for (int i = 0; i < 5; ++i) self.a->publish(TwoTopics::Message{});
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // they reach a's reader
+  });
+  TwoTopics::Message m;
   // Matched once a sample of each has come through.
-  ASSERT_TRUE(spin_until(sender, receiver, [&] {
-    if (taken_a == 0) a->publish(m);
-    if (taken_b == 0) b->publish(m);
-    return taken_a > 0 && taken_b > 0;
+  ASSERT_TRUE(spin_until(t.sender, t.receiver, [&] {
+    if (t.taken_a == 0) t.a->publish(m);
+    if (t.taken_b == 0) t.b->publish(m);
+    return t.taken_a > 0 && t.taken_b > 0;
   }));
   spin_until(
-      sender, receiver, [] { return false; }, std::chrono::milliseconds(300));
-  const int a0 = taken_a, b0 = taken_b;
-  at_drained.clear();
+      t.sender, t.receiver, [] { return false; }, std::chrono::milliseconds(300));
+  const int a0 = t.taken_a, b0 = t.taken_b;
+  t.at_drained.clear();
   backlog = true;
-  for (int i = 0; i < 10; ++i) a->publish(m);
-  for (int i = 0; i < 10; ++i) b->publish(m);
+  for (int i = 0; i < 10; ++i) t.a->publish(m);
+  for (int i = 0; i < 10; ++i) t.b->publish(m);
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // both backlogs are in the readers
-  receiver.spin_once(std::chrono::milliseconds(100));
+  t.receiver.spin_once(std::chrono::milliseconds(100));
   ASSERT_TRUE(sent_late);
-  ASSERT_EQ(at_drained.size(), 1u);
-  EXPECT_EQ(at_drained[0], std::make_pair(a0 + 15, b0 + 10));
+  ASSERT_EQ(t.at_drained.size(), 1u);
+  EXPECT_EQ(t.at_drained[0], std::make_pair(a0 + 15, b0 + 10));
 }
 
 }  // namespace
