@@ -162,11 +162,7 @@ struct TwoTopics {
 // THEN its drained callback runs once both backlogs were taken, and not on a wake-up that took nothing.
 TEST(NodeSpin, TheDrainedCallbackRunsOnceEveryReaderWasTaken) {
   TwoTopics t("spin");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while ((t.a->matched() == 0 || t.b->matched() == 0) && std::chrono::steady_clock::now() < deadline) {
-    t.sender.spin_once(std::chrono::milliseconds(5));
-    t.receiver.spin_once(std::chrono::milliseconds(5));
-  }
+  spin_until(t.sender, t.receiver, [&] { return t.a->matched() > 0 && t.b->matched() > 0; });
   ASSERT_GT(t.a->matched(), 0u);
   ASSERT_GT(t.b->matched(), 0u);
   for (int i = 0; i < 20; ++i) {
