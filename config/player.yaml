@@ -8,7 +8,8 @@ rate: 1.0                     # playback speed factor (2 = twice as fast)
 as_fast_as_possible: false    # ignore the recorded timing
 start_offset_s: 0.0           # skip this much of the recording [s] (log time)
 loop: false                   # start over at the end
-wait_for_subscribers: 0       # matched readers each played topic needs before playing starts
+wait_for_subscribers: 0       # matched readers each played topic needs before playing starts (then confirmed)
 match_timeout_s: 10.0         # give up waiting for them after [s]
+confirm_timeout_s: 5.0        # then wait this long for their participants to confirm they matched the player too [s]
 default_depth: 10             # writer history depth when the recording has none [samples]
 linger_s: 1.0                 # keep the writers after the last message, for reliable delivery [s]

@@ -288,12 +288,17 @@ void Node::create_participant() {
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create DDS publisher/subscriber");
   // rmw's graph topic: raw DDS name, reliable, transient local, keep last 1 (late joiners get the latest).
   auto* topic = find_or_create_topic(
-      "ros_discovery_info",
-      std::make_unique<ReceivedType<rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType>>());
+      kGraphTopic, std::make_unique<ReceivedType<rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType>>());
   dds::DataWriterQos q = publisher_->get_default_datawriter_qos();
-  apply(Qos{Reliability::kReliable, Durability::kTransientLocal, 1}, q);
+  apply(kGraphQos, q);
   graph_writer_ = publisher_->create_datawriter(topic, q);
   if (!graph_writer_) throw std::runtime_error("cannot create the ros_discovery_info writer");
+  // Read as every ROS 2 participant reads it, though nothing here uses the graph: its acknowledgements tell
+  // a writer (the player) that this participant has processed its announcements. Keep last 1, never taken.
+  dds::DataReaderQos rq = subscriber_->get_default_datareader_qos();
+  apply(kGraphQos, rq);
+  if (!subscriber_->create_datareader(topic, rq))
+    throw std::runtime_error("cannot create the ros_discovery_info reader");
 }
 
 void Node::delete_participant() {
@@ -453,6 +458,18 @@ rmw_dds_common::msg::Gid gid_of(const eprosima::fastrtps::rtps::GUID_t& guid) {
   return gid;
 }
 }  // namespace
+
+std::string graph_type_name() { return rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType().getName(); }
+
+std::vector<std::uint8_t> graph_sample_without_nodes(const eprosima::fastrtps::rtps::GUID_t& participant) {
+  rmw_dds_common::msg::ParticipantEntitiesInfo info;
+  info.gid(gid_of(participant));
+  rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&info)());
+  if (!type.serialize(&info, &payload))
+    throw std::runtime_error("cannot serialize a ros_discovery_info sample");
+  return std::vector<std::uint8_t>(payload.data, payload.data + payload.length);
+}
 
 void Node::publish_graph() {
   if (!graph_writer_) return;

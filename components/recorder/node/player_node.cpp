@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <mutex>
+#include <set>
 #include <thread>
 
 #include "msl/recorder/mcap_reader.hpp"
@@ -28,12 +30,44 @@ void declare_player_params(params::ParameterSet& s, PlayerParams* p) {
       .range(0, 100);
   s.declare("match_timeout_s", &p->match_timeout_s, "give up waiting for subscribers after [s]")
       .range(0, 3600);
+  s.declare("confirm_timeout_s", &p->confirm_timeout_s,
+            "then wait this long for their participants to confirm they matched the player too [s]")
+      .range(0, 600);
   s.declare("default_depth", &p->default_depth, "writer depth when the recording has none [samples]")
       .range(1, 100000);
   s.declare("linger_s", &p->linger_s, "keep the writers after the last message [s]").range(0, 600);
 }
 
 namespace {
+
+using eprosima::fastrtps::rtps::GuidPrefix_t;
+
+/// The participants of the readers some writers have matched (DDS threads report, the node thread asks).
+class MatchedParticipants : public dds::DataWriterListener {
+ public:
+  void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {
+    eprosima::fastrtps::rtps::GUID_t reader;
+    eprosima::fastrtps::rtps::iHandle2GUID(reader, status.last_subscription_handle);
+    std::lock_guard<std::mutex> lock(mutex_);
+    int& matches = matches_[reader.guidPrefix];
+    matches += status.current_count_change;
+    if (matches <= 0) matches_.erase(reader.guidPrefix);
+  }
+  std::set<GuidPrefix_t> participants() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::set<GuidPrefix_t> out;
+    for (const auto& [prefix, n] : matches_) out.insert(prefix);
+    return out;
+  }
+  void clear() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    matches_.clear();
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<GuidPrefix_t, int> matches_;
+};
 
 struct Output {
   std::string topic;
@@ -57,6 +91,48 @@ Qos offered_qos(const std::string& metadata, std::uint32_t default_depth) {
   }
   if (q.depth == 0) q.depth = default_depth;
   return q;
+}
+
+// A best-effort reader drops every sample of a writer it has not matched yet, and its participant can learn
+// of our writers well after we learnt of it (one lost discovery packet, repaired at the next heartbeat): the
+// first second of a replay would be lost without a word. Our side of the match says nothing about theirs; an
+// acknowledgement does. Discovery announces our writers in the order we created them and a participant
+// processes the announcements in that order, so a participant that acknowledges the marker (a
+// ros_discovery_info writer created after every played one) has matched all of them. Our nodes and every
+// ROS 2 participant read ros_discovery_info; a participant that does not is waited for, then warned about.
+void confirm_readers(runtime::Node& node, const PlayerParams& p, const MatchedParticipants& played_readers,
+                     const MatchedParticipants& marker_readers, dds::DataWriter* marker,
+                     RawParticipant& raw) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                          std::chrono::duration<double>(p.confirm_timeout_s));
+  std::size_t unconfirmed = 0;
+  for (;;) {
+    const auto marked = marker_readers.participants();
+    unconfirmed = 0;
+    for (const auto& prefix : played_readers.participants()) unconfirmed += marked.count(prefix) == 0;
+    if (unconfirmed == 0 || !node.ok() || std::chrono::steady_clock::now() > end) break;
+    node.spin_once(std::chrono::milliseconds(10));
+  }
+  RawSample sample;
+  sample.bytes = runtime::graph_sample_without_nodes(raw.participant()->guid());
+  bool acknowledged = marker->write(&sample);
+  while (acknowledged && node.ok()) {
+    if (marker->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 100000000)) ==
+        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      break;
+    acknowledged = std::chrono::steady_clock::now() < end;
+  }
+  char within[48];
+  std::snprintf(within, sizeof within, " within %.1f s", p.confirm_timeout_s);
+  if (unconfirmed > 0)
+    node.log().warn(
+        std::to_string(unconfirmed) + (unconfirmed > 1 ? " participants" : " participant") +
+        " with readers of the played topics did not confirm" + within +
+        " that it matched the player (reads no ros_discovery_info): the first samples may be lost "
+        "there");
+  else if (!acknowledged)
+    node.log().warn(std::string("the readers' participants did not confirm") + within +
+                    " that they matched the player (no acknowledgement): their first samples may be lost");
 }
 
 }  // namespace
@@ -103,6 +179,8 @@ int run_player(runtime::Node& node, const PlayerParams& p) {
     return 1;
   }
 
+  // Before the participant: its writers report to them until it is gone.
+  MatchedParticipants played_readers, marker_readers;
   RawParticipant raw(node.options(), qualified_name(node.options().ns, node.options().name) + "_raw");
   std::map<std::uint16_t, Output> outputs;
   for (const auto& [id, c] : channels) {
@@ -121,22 +199,28 @@ int run_player(runtime::Node& node, const PlayerParams& p) {
     Output out;
     out.topic = c.topic;
     outputs[id] = out;
-    raw.create_writer("rt" + c.topic, dds_type, qos, &outputs[id].writer);
+    raw.create_writer("rt" + c.topic, dds_type, qos, &outputs[id].writer, &played_readers);
     node.log().info("playing " + c.topic + " [" + s->second.name + "]");
   }
   if (outputs.empty()) {
     node.log().error("none of the requested topics is in " + p.input);
     return 1;
   }
+  // Created after every played writer: see confirm_readers.
+  dds::DataWriter* marker = nullptr;
+  raw.create_writer(kGraphTopic, runtime::graph_type_name(), kGraphQos, &marker, &marker_readers);
 
   auto next_handshake_check = std::chrono::steady_clock::now();
   const auto check_handshakes = [&] {
     if (std::chrono::steady_clock::now() < next_handshake_check) return;
     next_handshake_check = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-    if (auto peer = raw.recover_stuck_handshake())
+    if (auto peer = raw.recover_stuck_handshake()) {
+      played_readers.clear();  // the old writers' matches, not reported as lost
+      marker_readers.clear();
       node.log().warn("playing participant: " + *peer +
                       " is neither authenticated nor refused (a lost DDS Security handshake): re-created it "
                       "with its writers");
+    }
   };
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(p.match_timeout_s);
   for (;;) {
@@ -155,6 +239,8 @@ int run_player(runtime::Node& node, const PlayerParams& p) {
     }
     node.spin_once(std::chrono::milliseconds(10));
   }
+
+  if (p.wait_for_subscribers > 0) confirm_readers(node, p, played_readers, marker_readers, marker, raw);
 
   node.diagnostics().set_status(runtime::Level::kOk, "playing " + p.input);
   const TimeNs start = first_log_time + from_seconds(p.start_offset_s);

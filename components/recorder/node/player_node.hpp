@@ -20,6 +20,9 @@ struct PlayerParams {
   bool loop = false;                 ///< start over at the end
   int wait_for_subscribers = 0;      ///< wait until each played topic has this many matched readers
   double match_timeout_s = 10.0;     ///< give up waiting for them after [s]
+  /// With wait_for_subscribers: then wait up to this long until every participant with a matched reader has
+  /// confirmed it matched the player too (a best-effort reader that has not drops what it gets) [s]
+  double confirm_timeout_s = 5.0;
   std::uint32_t default_depth = 10;  ///< writer depth when the recording does not say [samples]
   double linger_s = 1.0;             ///< keep the writers this long after the last message [s]
 };

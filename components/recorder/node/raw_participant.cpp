@@ -17,6 +17,9 @@ using eprosima::fastrtps::types::ReturnCode_t;
 RawParticipant::RawParticipant(const runtime::NodeOptions& options, const std::string& name)
     : options_(options), name_(name) {
   create_participant();
+  // As the node's participant does (see Node::create_participant): a player's acknowledgement that this
+  // participant has matched its writers, so that the recorder gets a replay's first samples too.
+  create_reader(kGraphTopic, runtime::graph_type_name(), kGraphQos, nullptr, &graph_reader_);
 }
 
 // The slots may be gone already (members of the caller destroyed before this): not touched here.
@@ -121,8 +124,9 @@ void RawParticipant::create_reader(const std::string& topic_name, const std::str
 }
 
 void RawParticipant::create_writer(const std::string& topic_name, const std::string& type_name,
-                                   const Qos& qos, dds::DataWriter** slot) {
-  Endpoint e{topic_name, type_name, qos, nullptr, nullptr, slot};
+                                   const Qos& qos, dds::DataWriter** slot,
+                                   dds::DataWriterListener* listener) {
+  Endpoint e{topic_name, type_name, qos, nullptr, nullptr, slot, listener};
   create(e);
   endpoints_.push_back(e);
 }
@@ -137,7 +141,9 @@ void RawParticipant::create(const Endpoint& e) {
   } else {
     dds::DataWriterQos wqos = publisher_->get_default_datawriter_qos();
     runtime::apply_qos(e.qos, &wqos);
-    *e.writer = publisher_->create_datawriter(t, wqos);
+    *e.writer = publisher_->create_datawriter(
+        t, wqos, e.writer_listener,
+        e.writer_listener ? dds::StatusMask::publication_matched() : dds::StatusMask::none());
     if (!*e.writer) throw std::runtime_error("cannot create a DDS writer on " + e.topic_name);
   }
 }

@@ -6,6 +6,7 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -45,8 +46,10 @@ class RawParticipant : public eprosima::fastdds::dds::DomainParticipantListener 
   void create_reader(const std::string& topic_name, const std::string& type_name, const Qos& qos,
                      eprosima::fastdds::dds::DataReaderListener* listener,
                      eprosima::fastdds::dds::DataReader** slot);
+  /// `listener` (optional) gets the writer's publication-matched events.
   void create_writer(const std::string& topic_name, const std::string& type_name, const Qos& qos,
-                     eprosima::fastdds::dds::DataWriter** slot);
+                     eprosima::fastdds::dds::DataWriter** slot,
+                     eprosima::fastdds::dds::DataWriterListener* listener = nullptr);
   void delete_reader(eprosima::fastdds::dds::DataReader** slot);
   eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
   /// With DDS Security: when a peer is neither authenticated nor refused options.handshake_timeout_s after
@@ -71,6 +74,7 @@ class RawParticipant : public eprosima::fastdds::dds::DomainParticipantListener 
     eprosima::fastdds::dds::DataReaderListener* listener = nullptr;
     eprosima::fastdds::dds::DataReader** reader = nullptr;  // one of reader / writer
     eprosima::fastdds::dds::DataWriter** writer = nullptr;
+    eprosima::fastdds::dds::DataWriterListener* writer_listener = nullptr;
   };
   eprosima::fastdds::dds::Topic* topic(const std::string& topic_name, const std::string& type_name);
   void create_participant();
@@ -89,6 +93,7 @@ class RawParticipant : public eprosima::fastdds::dds::DomainParticipantListener 
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::vector<DiscoveredWriter> discovered_;
+  eprosima::fastdds::dds::DataReader* graph_reader_ = nullptr;  // see the constructor
 };
 
 }  // namespace msl::recorder

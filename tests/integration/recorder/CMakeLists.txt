@@ -41,3 +41,9 @@ if(TARGET msl-eval AND TARGET msl-launch AND TARGET msl_team_estimator)
            COMMAND ${rec_here}/team_export_eval.sh ${rec_bin} ${CMAKE_SOURCE_DIR} 123)
   set_tests_properties(integration.recorder_team_export_eval PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE LABELS realtime)
 endif()
+
+# A reader whose side of discovery is late still gets the recording's first samples from the player.
+add_executable(msl_slow_reader slow_reader.cpp)
+target_link_libraries(msl_slow_reader PRIVATE msl_runtime)
+add_test(NAME integration.player_slow_discovery COMMAND ${rec_here}/slow_discovery.sh ${rec_bin} 124)
+set_tests_properties(integration.player_slow_discovery PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS realtime)

@@ -79,6 +79,11 @@ eprosima::fastdds::dds::DomainParticipant* create_domain_participant(
     const NodeOptions& options, const std::string& name, int recreation,
     eprosima::fastdds::dds::DomainParticipantListener* listener,
     const eprosima::fastdds::dds::StatusMask& mask);
+/// DDS type name of ros_discovery_info (kGraphTopic), for raw endpoints on it.
+std::string graph_type_name();
+/// CDR (with its encapsulation) of a ros_discovery_info sample of `participant` hosting no ROS node: what a
+/// raw participant of ours (the recorder's, the player's) announces.
+std::vector<std::uint8_t> graph_sample_without_nodes(const eprosima::fastrtps::rtps::GUID_t& participant);
 /// Our QoS in Fast DDS terms, plus the memory policy and data-sharing choice every endpoint uses.
 void apply_qos(const Qos& qos, eprosima::fastdds::dds::DataWriterQos* out);
 void apply_qos(const Qos& qos, eprosima::fastdds::dds::DataReaderQos* out);

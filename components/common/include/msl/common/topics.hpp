@@ -56,6 +56,12 @@ constexpr TopicSpec kRobotTruth{"/sim/robot_truth", qos::reliable(50)};  // nav_
 constexpr TopicSpec kDiagnostics{"/diagnostics", qos::reliable(10)};
 }  // namespace topics
 
+/// rmw's graph topic (rmw_dds_common/ParticipantEntitiesInfo), a raw DDS name outside rt/. Every participant
+/// of ours publishes it and reads it, as every ROS 2 participant does: its acknowledgements tell a writer
+/// that the participant has processed our discovery announcements (see the player).
+constexpr const char* kGraphTopic = "ros_discovery_info";
+constexpr Qos kGraphQos = qos::latched(1);
+
 /// What one node executable publishes and subscribes with its default topic names (ROS names, relative to
 /// its namespace; "*" = any topic, for the recorder and the player): its least-privilege DDS Security
 /// permissions (msl-keystore). Every node also publishes /diagnostics, and every participant publishes and
