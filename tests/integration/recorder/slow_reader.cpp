@@ -168,33 +168,26 @@ int main(int argc, char** argv) {
     return 1;
   }
   auto* subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  fdds::TypeSupport image_type(new sensor_msgs::msg::ImagePubSubType());
-  image_type.register_type(participant);
-  auto* image_topic = participant->create_topic(msl::dds_topic_name("", msl::topics::kImageRaw.name),
-                                                image_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  fdds::DataReaderQos image_qos = subscriber->get_default_datareader_qos();
-  msl::Qos q = msl::topics::kImageRaw.qos;
-  q.depth = 1000;  // the listener takes every sample; depth only guards against a slow take
-  msl::runtime::apply_qos(q, &image_qos);
-  subscriber->create_datareader(image_topic, image_qos, &counter, fdds::StatusMask::data_available());
+  const auto add_reader = [&](fdds::TopicDataType* type, const std::string& topic_name, const msl::Qos& qos,
+                              fdds::DataReaderListener* listener) {
+    fdds::TypeSupport support(type);
+    support.register_type(participant);
+    auto* topic = participant->create_topic(topic_name, support.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    fdds::DataReaderQos reader_qos = subscriber->get_default_datareader_qos();
+    msl::runtime::apply_qos(qos, &reader_qos);
+    subscriber->create_datareader(topic, reader_qos, listener,
+                                  listener ? fdds::StatusMask::data_available() : fdds::StatusMask::none());
+  };
+  msl::Qos image_qos = msl::topics::kImageRaw.qos;
+  image_qos.depth = 1000;  // the listener takes every sample; depth only guards against a slow take
+  add_reader(new sensor_msgs::msg::ImagePubSubType(), msl::dds_topic_name("", msl::topics::kImageRaw.name),
+             image_qos, &counter);
   // Also /diagnostics, the other topic the test plays (its writer is the player's first).
-  fdds::TypeSupport diagnostics_type(new diagnostic_msgs::msg::DiagnosticArrayPubSubType());
-  diagnostics_type.register_type(participant);
-  auto* diagnostics_topic =
-      participant->create_topic(msl::dds_topic_name("", msl::topics::kDiagnostics.name),
-                                diagnostics_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  fdds::DataReaderQos diagnostics_qos = subscriber->get_default_datareader_qos();
-  msl::runtime::apply_qos(msl::topics::kDiagnostics.qos, &diagnostics_qos);
-  subscriber->create_datareader(diagnostics_topic, diagnostics_qos);
-  if (graph) {
-    fdds::TypeSupport graph_type(new rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType());
-    graph_type.register_type(participant);
-    auto* graph_topic =
-        participant->create_topic(msl::kGraphTopic, graph_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-    fdds::DataReaderQos graph_qos = subscriber->get_default_datareader_qos();
-    msl::runtime::apply_qos(msl::kGraphQos, &graph_qos);
-    subscriber->create_datareader(graph_topic, graph_qos);
-  }
+  add_reader(new diagnostic_msgs::msg::DiagnosticArrayPubSubType(),
+             msl::dds_topic_name("", msl::topics::kDiagnostics.name), msl::topics::kDiagnostics.qos, nullptr);
+  if (graph)
+    add_reader(new rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType(), msl::kGraphTopic, msl::kGraphQos,
+               nullptr);
   std::printf("slow_reader: ready\n");
   std::fflush(stdout);
 
