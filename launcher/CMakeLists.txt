@@ -8,7 +8,8 @@ target_include_directories(msl_launch_core PUBLIC include)
 target_link_libraries(msl_launch_core PUBLIC yaml-cpp)
 
 # POSIX process handling (fork/exec, process groups, signalfd, poll loop); still no DDS.
-add_library(msl_launch_posix STATIC src/spawn.cpp src/runner.cpp src/run_commands.cpp src/shm_cleanup.cpp)
+add_library(msl_launch_posix STATIC src/spawn.cpp src/runner.cpp src/run_commands.cpp src/shm_cleanup.cpp
+  src/stuck_report.cpp)
 target_link_libraries(msl_launch_posix PUBLIC msl_launch_core Threads::Threads)
 
 if(MSL_WITH_DDS)

@@ -22,6 +22,7 @@
 #include "msl/launcher/shm_cleanup.hpp"
 #include "msl/launcher/spawn.hpp"
 #include "msl/launcher/status_table.hpp"
+#include "msl/launcher/stuck_report.hpp"
 
 namespace msl::launcher {
 namespace fs = std::filesystem;
@@ -216,10 +217,29 @@ void Runner::execute(const std::vector<Action>& actions, TimePoint now) {
       if (pid <= 0) continue;
       if (a.signal == SIGINT)
         launcher_message(spec.name + ": sending SIGINT to process group " + std::to_string(pid), false);
+      if (a.report_stuck) report_stuck(a.process, pid);
       // The whole group: a shell script's children get it too.
       if (::kill(-pid, a.signal) != 0) ::kill(pid, a.signal);
     }
   }
+}
+
+void Runner::report_stuck(std::size_t process, int group) {
+  const std::string& name = supervisor_.deployment().processes[process].name;
+  const std::vector<ThreadState> threads = group_threads(group);
+  std::vector<int> pids;
+  for (const auto& t : threads)
+    if (std::find(pids.begin(), pids.end(), t.pid) == pids.end()) pids.push_back(t.pid);
+  // gdb stops each process for a moment; bounded, as the launcher waits meanwhile.
+  const std::string gdb = find_on_path("gdb");
+  const std::string stacks = process_stacks(pids, gdb, 10.0);
+  *logs_[process] << "----- " << wall_time() << " msl-launch: " << name << " did not stop on SIGINT; "
+                  << summarize_threads(threads) << ":\n"
+                  << format_threads(threads) << stacks << std::flush;
+  launcher_message(name + ": did not stop on SIGINT; " + summarize_threads(threads) +
+                       (gdb.empty() ? " (threads in " : " (threads and stacks in ") +
+                       (fs::path(supervisor_.deployment().log_dir) / (name + ".log")).string() + ")",
+                   false);
 }
 
 void Runner::reap(TimePoint now) {

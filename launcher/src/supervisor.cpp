@@ -231,6 +231,7 @@ std::vector<Action> Supervisor::step(TimePoint now) {
               "still running " + fixed(waited) + " s after " + signal_name(s.stop_signal) + ", sending " +
                   signal_name(next));
         signal(i, next, now, &actions);
+        actions.back().report_stuck = next == SIGTERM && !ignore_order_;  // not when the user hurries
       }
     }
   }

@@ -18,6 +18,16 @@ wait_for_line() {
   done
 }
 
+# Prints what msl-launch recorded of each process that did not stop on SIGINT (its threads, and stacks when
+# gdb is installed), as named in the launch output LOG: a hang then shows where it is.
+stuck_reports() {
+  local log=$1 file
+  for file in $(sed -n 's/.*did not stop on SIGINT; .*(threads\( and stacks\)\{0,1\} in \(.*\))$/\2/p' "$log"); do
+    echo "----- $file, from its report:"
+    sed -n '/msl-launch: .* did not stop on SIGINT/,$p' "$file" | head -400
+  done
+}
+
 # Kills what is left of the given PIDs (on failure paths).
 cleanup_pids() {
   for pid in "$@"; do kill -9 "$pid" 2>/dev/null || true; done

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SIGINT to msl-launch with children that ignore signals: `deaf` (trap '' INT) gets SIGTERM after its 1 s
 # stop_timeout_s, `stubborn` (trap '' INT TERM) SIGKILL after 0.5 + 0.5 s, `polite` (which deaf depends on) gets
-# SIGINT only after deaf is gone. Exit code 1 naming both; no process or process group left.
+# SIGINT only after deaf is gone. Exit code 1 naming both; what deaf's threads were doing is in its log (and its
+# stacks, when gdb is installed); no process or process group left.
 # usage: shutdown.sh MSL_LAUNCH DOMAIN
 source "$(dirname "$0")/common.sh"
 launch=$1 domain=$2
@@ -42,7 +43,8 @@ cat "$work/err"
 echo "launcher exit code $rc after $elapsed ms"
 [ "$rc" -eq 1 ] || fail "exit code $rc, expected 1 (unclean stops)"
 grep -q "FAILED deaf: ignored SIGINT for 1.0 s; ended by SIGTERM" "$work/err" || fail "deaf not named"
-grep -q "FAILED stubborn: ignored SIGINT for 0.5 s and SIGTERM for 0.5 s; ended by SIGKILL" "$work/err" ||
+# The reports hold the loop for a moment (gdb): SIGKILL can come a little after its 0.5 s.
+grep -q "FAILED stubborn: ignored SIGINT for 0.5 s and SIGTERM for [0-9.]* s; ended by SIGKILL" "$work/err" ||
   fail "stubborn not named"
 grep -q "FAILED polite" "$work/err" && fail "polite stopped cleanly but was reported"
 # Reverse order: polite's SIGINT only after deaf's SIGTERM ended it.
@@ -54,6 +56,17 @@ case $seq in
   *) fail "polite signalled before deaf was gone: $seq" ;;
 esac
 grep -q '^stop polite' "$work/events" || fail "polite did not get its SIGINT"
+# What deaf was doing when it ignored SIGINT: its threads (bash, looping over sleep), and with gdb its stacks.
+deaf_pid=$(awk '$1 == "start" && $2 == "deaf" {print $3}' "$work/events")
+grep -q "deaf: did not stop on SIGINT; [0-9]* threads\? in [0-9]* process.*(threads\( and stacks\)\? in $work/logs/deaf.log)" \
+  "$work/err" || fail "no report of deaf's threads in the launcher's output"
+sed -n '/msl-launch: deaf did not stop on SIGINT/,$p' "$work/logs/deaf.log"
+grep -q "^  pid $deaf_pid tid $deaf_pid (bash) [RS] " "$work/logs/deaf.log" || fail "deaf's report does not list its thread"
+if command -v gdb >/dev/null; then
+  grep -q "^  stacks of pid $deaf_pid (gdb):" "$work/logs/deaf.log" && grep -q "^    #0 " "$work/logs/deaf.log" ||
+    fail "gdb is installed but deaf's report has no stack"
+fi
+grep -q "polite did not stop" "$work/err" && fail "polite stopped on SIGINT but was reported"
 ((elapsed >= 1000 && elapsed < 4000)) || fail "shutdown took $elapsed ms (expected ~1-1.5 s)"
 assert_all_gone $pids
 echo "PASS: shutdown SIGINT -> SIGTERM -> SIGKILL in $elapsed ms"

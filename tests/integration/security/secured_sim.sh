@@ -18,7 +18,8 @@ judge=$SRC/tests/integration/e2e/judge_flight.sh
 
 # The same run without security: the reference, and the recording the outsider replays.
 timeout 120 "$BIN/msl-launch" "$sim" --set SCENARIO=$scenario --set domain_id="$DOMAIN" \
-  --set RECORDING="$TMP/open.mcap" --no-color >"$TMP/open.log" 2>&1 || { tail -20 "$TMP/open.log"; fail "unsecured run failed"; }
+  --set RECORDING="$TMP/open.mcap" --no-color >"$TMP/open.log" 2>&1 ||
+  { tail -20 "$TMP/open.log"; stuck_reports "$TMP/open.log"; fail "unsecured run failed"; }
 "$judge" "$BIN" "$SRC/config/scenarios/$scenario.yaml" "$TMP/open.log" "unsecured" || fail "the unsecured run misses the limits"
 
 "$BIN/msl-keystore" enclaves "$TMP/keystore" "$sim" >"$TMP/keystore.out" 2>&1 || { cat "$TMP/keystore.out"; fail "msl-keystore failed"; }
@@ -45,7 +46,7 @@ sleep 1
 timeout 120 "$BIN/msl-launch" "$sim" --set SCENARIO=$scenario --set domain_id="$DOMAIN" --set SECURITY=true \
   --set START_MARGIN_S=15 \
   --set KEYSTORE="$TMP/keystore" --set RECORDING="$TMP/secured.mcap" --no-color >"$TMP/secured.log" 2>&1 ||
-  { tail -30 "$TMP/secured.log"; fail "secured run failed"; }
+  { tail -30 "$TMP/secured.log"; stuck_reports "$TMP/secured.log"; fail "secured run failed"; }
 "$judge" "$BIN" "$SRC/config/scenarios/$scenario.yaml" "$TMP/secured.log" "secured" || fail "the secured run misses the limits"
 
 kill -INT "$play_pid" "$rec_pid"

@@ -4,7 +4,7 @@ add_executable(test_launcher test_deployment.cpp test_supervisor.cpp test_comman
 target_link_libraries(test_launcher PRIVATE msl_launch_core GTest::gtest_main)
 gtest_discover_tests(test_launcher TEST_PREFIX launcher.)
 
-add_executable(test_launcher_posix test_shm_cleanup.cpp)
+add_executable(test_launcher_posix test_shm_cleanup.cpp test_stuck_report.cpp)
 target_link_libraries(test_launcher_posix PRIVATE msl_launch_posix GTest::gtest_main)
 gtest_discover_tests(test_launcher_posix TEST_PREFIX launcher.)
 

@@ -240,11 +240,18 @@ TEST(Supervisor, EscalatesSigintToSigtermToSigkillOnTimeouts) {
   EXPECT_EQ(*h.sup.next_deadline() - h.now, 2s);
   h.advance(1999ms);
   EXPECT_EQ(h.log.back(), "SIGINT stubborn");
-  h.advance(1ms);
+  // THEN what it does is recorded with the SIGTERM (the one stop signal that asks for it)
+  h.now += 1ms;
+  const auto sigterm = h.step();
+  ASSERT_EQ(sigterm.size(), 1u);
   EXPECT_EQ(h.log.back(), "SIGTERM stubborn");
+  EXPECT_TRUE(sigterm[0].report_stuck);
   EXPECT_EQ(*h.sup.next_deadline() - h.now, 1s);
-  h.advance(1s);
+  h.now += 1s;
+  const auto sigkill = h.step();
+  ASSERT_EQ(sigkill.size(), 1u);
   EXPECT_EQ(h.log.back(), "SIGKILL stubborn");
+  EXPECT_FALSE(sigkill[0].report_stuck);
   EXPECT_FALSE(h.sup.next_deadline());  // nothing after SIGKILL
   h.sup.on_exit(0, ExitStatus::killed(SIGKILL), h.now);
   h.step();
@@ -287,9 +294,11 @@ TEST(Supervisor, SecondStopRequestEscalatesImmediatelyAndIgnoresOrder) {
   EXPECT_EQ(h.log.back(), "SIGINT top");
   h.advance(100ms);
   h.sup.escalate(h.now);
-  h.step();
+  const auto actions = h.step();
   EXPECT_EQ(h.log, (std::vector<std::string>{"start base", "start top", "SIGINT top", "SIGTERM top",
                                              "SIGINT base"}));
+  // The user hurries: no time is spent recording what top was doing.
+  for (const auto& a : actions) EXPECT_FALSE(a.report_stuck);
 }
 
 TEST(Supervisor, StopCancelsPendingRespawnAndSkipsWaitingProcesses) {

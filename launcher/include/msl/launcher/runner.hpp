@@ -65,6 +65,8 @@ class Runner {
   void write_status_file(TimePoint now);
   void launcher_message(const std::string& text, bool error);
   void kill_leftover_groups();
+  /// Logs what every thread of a process group that ignored SIGINT is doing (stuck_report.hpp).
+  void report_stuck(std::size_t process, int group);
   void drain_streams(int timeout_ms);
 
   Supervisor& supervisor_;

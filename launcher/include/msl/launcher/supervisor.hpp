@@ -49,6 +49,8 @@ struct Action {
   Kind kind = Kind::kStart;
   std::size_t process = 0;
   int signal = 0;  ///< for kSignal: SIGINT, SIGTERM or SIGKILL, to the process group
+  /// kSignal: the process ignored SIGINT for its whole stop_timeout_s; record what it does before SIGTERM.
+  bool report_stuck = false;
 };
 
 /// Something worth telling the user.

@@ -1,0 +1,213 @@
+#include "msl/launcher/stuck_report.hpp"
+
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <tuple>
+
+#include "msl/launcher/param_check.hpp"
+
+namespace msl::launcher {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read_first_line(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+bool all_digits(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
+}
+
+// /proc/PID/stat is "pid (comm) state ppid pgrp ..."; comm may hold spaces and parentheses.
+struct Stat {
+  std::string comm;
+  char state = '?';
+  int group = -1;
+};
+
+bool parse_stat(const std::string& line, Stat* out) {
+  const auto open = line.find('(');
+  const auto close = line.rfind(')');
+  if (open == std::string::npos || close == std::string::npos || close < open) return false;
+  out->comm = line.substr(open + 1, close - open - 1);
+  std::istringstream rest(line.substr(close + 1));
+  int ppid = 0;
+  return static_cast<bool>(rest >> out->state >> ppid >> out->group);
+}
+
+// /proc/PID/task/TID/syscall: "NR args... sp pc" while in a system call, "-1 sp pc" when blocked outside
+// one, "running" when on a CPU.
+std::string syscall_of(const fs::path& file) {
+  const std::string line = read_first_line(file);
+  if (line.empty()) return "";
+  std::istringstream in(line);
+  std::string first;
+  in >> first;
+  if (first == "running") return "running";
+  char* end = nullptr;
+  const long nr = std::strtol(first.c_str(), &end, 10);
+  if (end == first.c_str()) return "";
+  return nr < 0 ? "no system call" : syscall_name(nr);
+}
+
+std::string where(const std::string& call) { return call == "running" ? call : "in " + call; }
+
+}  // namespace
+
+std::string syscall_name(long number) {
+  // The calls a stuck thread waits in; <sys/syscall.h> gives this architecture's numbers.
+  static const std::pair<long, const char*> kNames[] = {
+      {SYS_read, "read"},
+      {SYS_write, "write"},
+      {SYS_close, "close"},
+#ifdef SYS_poll
+      {SYS_poll, "poll"},
+#endif
+      {SYS_ppoll, "ppoll"},
+#ifdef SYS_select
+      {SYS_select, "select"},
+#endif
+      {SYS_pselect6, "pselect6"},
+#ifdef SYS_epoll_wait
+      {SYS_epoll_wait, "epoll_wait"},
+#endif
+      {SYS_epoll_pwait, "epoll_pwait"},
+      {SYS_ioctl, "ioctl"},
+#ifdef SYS_pause
+      {SYS_pause, "pause"},
+#endif
+      {SYS_nanosleep, "nanosleep"},
+      {SYS_clock_nanosleep, "clock_nanosleep"},
+      {SYS_connect, "connect"},
+      {SYS_accept, "accept"},
+      {SYS_accept4, "accept4"},
+      {SYS_sendto, "sendto"},
+      {SYS_recvfrom, "recvfrom"},
+      {SYS_sendmsg, "sendmsg"},
+      {SYS_recvmsg, "recvmsg"},
+      {SYS_recvmmsg, "recvmmsg"},
+      {SYS_sendmmsg, "sendmmsg"},
+      {SYS_wait4, "wait4"},
+      {SYS_waitid, "waitid"},
+      {SYS_fcntl, "fcntl"},
+      {SYS_flock, "flock"},
+      {SYS_futex, "futex"},
+      {SYS_rt_sigtimedwait, "rt_sigtimedwait"},
+      {SYS_rt_sigsuspend, "rt_sigsuspend"},
+      {SYS_restart_syscall, "restart_syscall"},
+      {SYS_openat, "openat"},
+      {SYS_exit_group, "exit_group"},
+  };
+  for (const auto& [nr, name] : kNames)
+    if (nr == number) return name;
+  return "syscall " + std::to_string(number);
+}
+
+std::vector<ThreadState> group_threads(int group, const std::string& proc_root) {
+  std::vector<ThreadState> out;
+  std::error_code ec;
+  for (const auto& process : fs::directory_iterator(proc_root, ec)) {
+    const std::string pid_text = process.path().filename().string();
+    if (!all_digits(pid_text)) continue;
+    Stat stat;
+    if (!parse_stat(read_first_line(process.path() / "stat"), &stat) || stat.group != group) continue;
+    const int pid = std::stoi(pid_text);
+    std::error_code task_ec;
+    bool any = false;
+    for (const auto& task : fs::directory_iterator(process.path() / "task", task_ec)) {
+      const std::string tid_text = task.path().filename().string();
+      if (!all_digits(tid_text)) continue;
+      Stat thread;
+      if (!parse_stat(read_first_line(task.path() / "stat"), &thread)) continue;  // gone meanwhile
+      out.push_back(
+          {pid, std::stoi(tid_text), thread.comm, thread.state, syscall_of(task.path() / "syscall")});
+      any = true;
+    }
+    if (!any) out.push_back({pid, pid, stat.comm, stat.state, syscall_of(process.path() / "syscall")});
+  }
+  std::sort(out.begin(), out.end(), [](const ThreadState& a, const ThreadState& b) {
+    return std::tie(a.pid, a.tid) < std::tie(b.pid, b.tid);
+  });
+  return out;
+}
+
+std::string summarize_threads(const std::vector<ThreadState>& threads) {
+  std::map<std::string, int> by_call;
+  std::vector<int> pids;
+  for (const auto& t : threads) {
+    ++by_call[t.syscall.empty() ? "unknown" : t.syscall];
+    if (std::find(pids.begin(), pids.end(), t.pid) == pids.end()) pids.push_back(t.pid);
+  }
+  std::vector<std::pair<std::string, int>> sorted(by_call.begin(), by_call.end());
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::string text = std::to_string(threads.size()) + (threads.size() == 1 ? " thread" : " threads") +
+                     " in " + std::to_string(pids.size()) + (pids.size() == 1 ? " process" : " processes");
+  for (std::size_t i = 0; i < sorted.size(); ++i)
+    text += (i == 0 ? ": " : ", ") + std::to_string(sorted[i].second) + " " + where(sorted[i].first);
+  return text;
+}
+
+std::string format_threads(const std::vector<ThreadState>& threads) {
+  std::string text;
+  for (const auto& t : threads)
+    text += "  pid " + std::to_string(t.pid) + " tid " + std::to_string(t.tid) + " (" + t.name + ") " +
+            std::string(1, t.state) + (t.syscall.empty() ? "" : " " + where(t.syscall)) + "\n";
+  return text;
+}
+
+std::string process_stacks(const std::vector<int>& pids, const std::string& gdb, double timeout_s,
+                           std::size_t max_processes) {
+  if (gdb.empty()) return "  (no stacks: gdb is not installed)\n";
+  std::vector<Command> commands;
+  for (std::size_t i = 0; i < pids.size() && i < max_processes; ++i)
+    commands.push_back({{gdb, "-p", std::to_string(pids[i]), "-batch", "-nx", "-ex", "set pagination off",
+                         "-ex", "thread apply all bt 40"},
+                        {},
+                        ""});
+  const std::vector<CheckRun> runs = run_commands(commands, timeout_s);
+  std::string text;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    text += "  stacks of pid " + std::to_string(pids[i]) + " (gdb):\n";
+    // gdb's own chatter (symbol loading, attach and detach) is left out; its errors are kept if nothing else
+    // came.
+    std::istringstream in(runs[i].output);
+    std::string line, kept, all;
+    while (std::getline(in, line)) {
+      all += "    " + line + "\n";
+      if (line.rfind("Thread ", 0) == 0 || line.rfind("#", 0) == 0) kept += "    " + line + "\n";
+    }
+    text += kept.empty() ? all : kept;
+    if (runs[i].exit_code != 0 && kept.empty())
+      text += "    (gdb exit code " + std::to_string(runs[i].exit_code) + ")\n";
+  }
+  if (pids.size() > max_processes)
+    text += "  (" + std::to_string(pids.size() - max_processes) + " more processes without stacks)\n";
+  return text;
+}
+
+std::string find_on_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    if (dir.empty()) continue;
+    const fs::path candidate = fs::path(dir) / name;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
+  }
+  return "";
+}
+
+}  // namespace msl::launcher
