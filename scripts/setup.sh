@@ -8,8 +8,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 flavour=${1:-release}
 
-# docker/Dockerfile's build stage installs this same list (less nodejs/npm, chromium and the packaging tools,
-# which only tests use): keep them in step.
+# docker/Dockerfile's build stage installs this same list (less nodejs/npm, chromium, gdb and the packaging
+# tools, which only tests use): keep them in step. gdb: msl-launch logs the stacks of a process that does not stop.
 packages=(
   cmake ninja-build g++ ccache pkg-config git
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
@@ -20,6 +20,7 @@ packages=(
   chromium
   dpkg-dev file systemd openssl
   clang libclang-rt-14-dev
+  gdb
 )
 missing=()
 for p in "${packages[@]}"; do
