@@ -217,29 +217,58 @@ void Runner::execute(const std::vector<Action>& actions, TimePoint now) {
       if (pid <= 0) continue;
       if (a.signal == SIGINT)
         launcher_message(spec.name + ": sending SIGINT to process group " + std::to_string(pid), false);
-      if (a.report_stuck) report_stuck(a.process, pid);
+      finish_stuck_report(a.process, now);  // a further signal: what its stacks have so far
+      if (a.report_stuck) {
+        start_stuck_report(a.process, pid, a.signal, now);
+        continue;
+      }
       // The whole group: a shell script's children get it too.
       if (::kill(-pid, a.signal) != 0) ::kill(pid, a.signal);
     }
   }
 }
 
-void Runner::report_stuck(std::size_t process, int group) {
+void Runner::start_stuck_report(std::size_t process, int group, int signal, TimePoint now) {
   const std::string& name = supervisor_.deployment().processes[process].name;
   const std::vector<ThreadState> threads = group_threads(group);
   std::vector<int> pids;
   for (const auto& t : threads)
     if (std::find(pids.begin(), pids.end(), t.pid) == pids.end()) pids.push_back(t.pid);
-  // gdb stops each process for a moment; bounded, as the launcher waits meanwhile.
   const std::string gdb = find_on_path("gdb");
-  const std::string stacks = process_stacks(pids, gdb, 10.0);
-  *logs_[process] << "----- " << wall_time() << " msl-launch: " << name << " did not stop on SIGINT; "
-                  << summarize_threads(threads) << ":\n"
-                  << format_threads(threads) << stacks << std::flush;
+  StuckReport r;
+  r.process = process;
+  r.group = group;
+  r.signal = signal;
+  r.header = "----- " + wall_time() + " msl-launch: " + name + " did not stop on SIGINT; " +
+             summarize_threads(threads) + ":\n" + format_threads(threads);
+  // gdb stops each process for a moment, at most 10 s; the other processes' stops go on meanwhile.
+  r.stacks = std::make_unique<StackCapture>(pids, gdb, 10.0, now);
   launcher_message(name + ": did not stop on SIGINT; " + summarize_threads(threads) +
                        (gdb.empty() ? " (threads in " : " (threads and stacks in ") +
                        (fs::path(supervisor_.deployment().log_dir) / (name + ".log")).string() + ")",
                    false);
+  stuck_.push_back(std::move(r));
+  finish_stuck_reports(now, false);  // without gdb it is done now
+}
+
+void Runner::finish_stuck_report(std::size_t process, TimePoint now) {
+  const auto it = std::find_if(stuck_.begin(), stuck_.end(),
+                               [process](const StuckReport& r) { return r.process == process; });
+  if (it == stuck_.end()) return;
+  StuckReport r = std::move(*it);
+  stuck_.erase(it);
+  *logs_[r.process] << r.header << r.stacks->finish() << std::flush;
+  if (supervisor_.status()[r.process].pid > 0) {
+    if (::kill(-r.group, r.signal) != 0) ::kill(r.group, r.signal);
+    supervisor_.on_signal_sent(r.process, r.signal, now);
+  }
+}
+
+void Runner::finish_stuck_reports(TimePoint now, bool all) {
+  std::vector<std::size_t> ready;
+  for (const StuckReport& r : stuck_)
+    if (all || r.stacks->done(now)) ready.push_back(r.process);
+  for (std::size_t p : ready) finish_stuck_report(p, now);
 }
 
 void Runner::reap(TimePoint now) {
@@ -255,6 +284,7 @@ void Runner::reap(TimePoint now) {
     const std::size_t process = it->second;
     pid_to_process_.erase(it);
     supervisor_.on_exit(process, exit, now);
+    finish_stuck_report(process, now);  // ended meanwhile: its report is what gdb got
     if (exit.signaled) {
       // A node killed by a signal cannot remove its shared-memory segments; nobody else would.
       const ShmCleanup c = clean_zombie_shm();
@@ -381,6 +411,7 @@ int Runner::run() {
 
     TimePoint wake_at = now + std::chrono::milliseconds(500);
     if (auto next = supervisor_.next_deadline()) wake_at = std::min(wake_at, *next);
+    for (const StuckReport& r : stuck_) wake_at = std::min(wake_at, r.stacks->deadline());
     if (end_at && !supervisor_.stopping()) wake_at = std::min(wake_at, *end_at);
     const auto wait_ms = std::chrono::ceil<std::chrono::milliseconds>(wake_at - now).count();
     std::vector<pollfd> fds = {
@@ -388,12 +419,16 @@ int Runner::run() {
     std::vector<Stream*> polled;
     for (auto& s : streams_)
       if (s.fd >= 0) fds.push_back({s.fd, POLLIN, 0}), polled.push_back(&s);
+    for (const StuckReport& r : stuck_)
+      for (int fd : r.stacks->fds()) fds.push_back({fd, POLLIN, 0});
     const int ready = ::poll(fds.data(), fds.size(), static_cast<int>(std::max<long long>(0, wait_ms)));
     if (ready < 0 && errno != EINTR) {
       launcher_message(std::string("poll: ") + std::strerror(errno), true);
       supervisor_.request_stop(Clock::now(), "internal error");
     }
     now = Clock::now();
+    for (StuckReport& r : stuck_) r.stacks->read();
+    finish_stuck_reports(now, false);
     if (ready <= 0) continue;
 
     // Output first, so lines a process wrote before dying are shown before its exit.
@@ -440,6 +475,7 @@ int Runner::run() {
     }
   }
 
+  finish_stuck_reports(Clock::now(), true);
   drain_streams(300);
   kill_leftover_groups();
   const TimePoint now = Clock::now();

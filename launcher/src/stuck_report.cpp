@@ -1,10 +1,13 @@
 #include "msl/launcher/stuck_report.hpp"
 
+#include <signal.h>
 #include <sys/syscall.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,7 +15,7 @@
 #include <sstream>
 #include <tuple>
 
-#include "msl/launcher/param_check.hpp"
+#include "msl/launcher/spawn.hpp"
 
 namespace msl::launcher {
 namespace fs = std::filesystem;
@@ -168,34 +171,95 @@ std::string format_threads(const std::vector<ThreadState>& threads) {
   return text;
 }
 
-std::string process_stacks(const std::vector<int>& pids, const std::string& gdb, double timeout_s,
-                           std::size_t max_processes) {
-  if (gdb.empty()) return "  (no stacks: gdb is not installed)\n";
-  std::vector<Command> commands;
-  for (std::size_t i = 0; i < pids.size() && i < max_processes; ++i)
-    commands.push_back({{gdb, "-p", std::to_string(pids[i]), "-batch", "-nx", "-ex", "set pagination off",
-                         "-ex", "thread apply all bt 40"},
-                        {},
-                        ""});
-  const std::vector<CheckRun> runs = run_commands(commands, timeout_s);
+StackCapture::StackCapture(const std::vector<int>& pids, const std::string& gdb, double timeout_s,
+                           Clock::time_point now, std::size_t max_processes)
+    : deadline_(now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s))) {
+  if (gdb.empty()) {
+    missing_ = "  (no stacks: gdb is not installed)\n";
+    return;
+  }
+  for (std::size_t i = 0; i < pids.size() && i < max_processes; ++i) {
+    Run r;
+    r.pid = pids[i];
+    const Spawned s = spawn_process({{gdb, "-p", std::to_string(pids[i]), "-batch", "-nx", "-ex",
+                                      "set pagination off", "-ex", "thread apply all bt 40"},
+                                     {},
+                                     ""});
+    if (s.pid < 0) {
+      r.output = "cannot start gdb: " + s.error + "\n";
+    } else {
+      r.gdb_pid = s.pid;
+      r.fds[0] = s.stdout_fd;
+      r.fds[1] = s.stderr_fd;
+    }
+    runs_.push_back(std::move(r));
+  }
+  if (pids.size() > max_processes)
+    missing_ = "  (" + std::to_string(pids.size() - max_processes) + " more processes without stacks)\n";
+}
+
+StackCapture::~StackCapture() {
+  if (!finished_) finish();
+}
+
+std::vector<int> StackCapture::fds() const {
+  std::vector<int> out;
+  for (const Run& r : runs_)
+    for (int fd : r.fds)
+      if (fd >= 0) out.push_back(fd);
+  return out;
+}
+
+void StackCapture::read() {
+  char buffer[4096];
+  for (Run& r : runs_) {
+    for (int& fd : r.fds) {
+      while (fd >= 0) {
+        const ssize_t n = ::read(fd, buffer, sizeof buffer);
+        if (n > 0) {
+          r.output.append(buffer, static_cast<std::size_t>(n));
+        } else if (n < 0 && errno == EINTR) {
+          continue;
+        } else if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+          break;
+        } else {
+          ::close(fd);  // end of file: gdb is done
+          fd = -1;
+        }
+      }
+    }
+  }
+}
+
+bool StackCapture::done(Clock::time_point now) const { return fds().empty() || now >= deadline_; }
+
+std::string StackCapture::finish() {
+  finished_ = true;
+  read();
   std::string text;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    text += "  stacks of pid " + std::to_string(pids[i]) + " (gdb):\n";
+  for (Run& r : runs_) {
+    bool timed_out = false;
+    if (r.gdb_pid > 0) {
+      timed_out = r.fds[0] >= 0 || r.fds[1] >= 0;
+      if (timed_out) ::kill(-r.gdb_pid, SIGKILL);
+      ::waitpid(r.gdb_pid, nullptr, 0);       // the launcher may have reaped it already: ECHILD, fine
+      if (timed_out) ::kill(r.pid, SIGCONT);  // a tracer killed mid-attach can leave its tracee stopped
+      for (int& fd : r.fds)
+        if (fd >= 0) ::close(fd), fd = -1;
+    }
+    text += "  stacks of pid " + std::to_string(r.pid) + " (gdb):\n";
     // gdb's own chatter (symbol loading, attach and detach) is left out; its errors are kept if nothing else
     // came.
-    std::istringstream in(runs[i].output);
+    std::istringstream in(r.output);
     std::string line, kept, all;
     while (std::getline(in, line)) {
       all += "    " + line + "\n";
       if (line.rfind("Thread ", 0) == 0 || line.rfind("#", 0) == 0) kept += "    " + line + "\n";
     }
     text += kept.empty() ? all : kept;
-    if (runs[i].exit_code != 0 && kept.empty())
-      text += "    (gdb exit code " + std::to_string(runs[i].exit_code) + ")\n";
+    if (timed_out) text += "    (gdb did not finish in time)\n";
   }
-  if (pids.size() > max_processes)
-    text += "  (" + std::to_string(pids.size() - max_processes) + " more processes without stacks)\n";
-  return text;
+  return text + missing_;
 }
 
 std::string find_on_path(const std::string& name) {

@@ -227,11 +227,12 @@ std::vector<Action> Supervisor::step(TimePoint now) {
       } else if (s.state == ProcessState::kStopping && now >= s.next_signal_at && s.stop_signal != SIGKILL) {
         const int next = s.stop_signal == SIGINT ? SIGTERM : SIGKILL;
         const double waited = elapsed_s(s.stop_signal_at, now);
+        const bool report = next == SIGTERM && !ignore_order_;  // not when the user hurries
         event(next == SIGKILL ? Event::Severity::kError : Event::Severity::kWarn, i,
               "still running " + fixed(waited) + " s after " + signal_name(s.stop_signal) + ", sending " +
-                  signal_name(next));
+                  signal_name(next) + (report ? " once what it does is recorded" : ""));
         signal(i, next, now, &actions);
-        actions.back().report_stuck = next == SIGTERM && !ignore_order_;  // not when the user hurries
+        actions.back().report_stuck = report;
       }
     }
   }
@@ -246,6 +247,15 @@ void Supervisor::on_started(std::size_t i, int pid, TimePoint now) {
   std::string text = "started, pid " + std::to_string(pid);
   if (s.starts > 1) text += " (respawn " + std::to_string(s.starts - 1) + ")";
   event(Event::Severity::kInfo, i, text);
+}
+
+void Supervisor::on_signal_sent(std::size_t i, int sig, TimePoint now) {
+  ProcessStatus& s = status_[i];
+  if (s.state != ProcessState::kStopping || s.stop_signal != sig) return;
+  const ProcessSpec& spec = deployment_.processes[i];
+  s.stop_signal_at = now;
+  if (sig == SIGTERM) s.sigterm_at = now;
+  s.next_signal_at = now + seconds(sig == SIGINT ? spec.stop_timeout_s : spec.kill_timeout_s);
 }
 
 void Supervisor::on_start_failed(std::size_t i, const std::string& error, TimePoint now) {

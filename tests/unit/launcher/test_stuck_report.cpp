@@ -1,6 +1,7 @@
 // What the launcher records of a process that ignores SIGINT: the threads of its process group from a made-up
 // /proc and from a real sleeping child, and the child's stacks when gdb is installed.
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
@@ -105,18 +106,45 @@ TEST(StuckReport, SeesARealProcessAsleepInItsSystemCall) {
   EXPECT_EQ(msl::launcher::summarize_threads(threads).rfind("1 thread in 1 process: 1 in ", 0), 0u);
 }
 
+// Polls a capture as the launcher's loop does, until its gdbs are done.
+std::string capture(const std::vector<int>& pids, const std::string& gdb, double timeout_s) {
+  msl::launcher::StackCapture c(pids, gdb, timeout_s, std::chrono::steady_clock::now());
+  while (!c.done(std::chrono::steady_clock::now())) {
+    std::vector<pollfd> fds;
+    for (int fd : c.fds()) fds.push_back({fd, POLLIN, 0});
+    ::poll(fds.data(), fds.size(), 50);
+    c.read();
+  }
+  return c.finish();
+}
+
 TEST(StuckReport, TakesTheStacksWithGdbWhenItIsInstalled) {
-  EXPECT_EQ(msl::launcher::process_stacks({1234}, "", 1.0), "  (no stacks: gdb is not installed)\n");
+  EXPECT_EQ(capture({1234}, "", 1.0), "  (no stacks: gdb is not installed)\n");
   const std::string gdb = msl::launcher::find_on_path("gdb");
   if (gdb.empty()) GTEST_SKIP() << "gdb is not installed";
   SleepingChild child;
   ASSERT_TRUE(child.sleeping());
-  const std::string stacks = msl::launcher::process_stacks({child.pid}, gdb, 20.0);
+  const std::string stacks = capture({child.pid}, gdb, 20.0);
   EXPECT_NE(stacks.find("stacks of pid " + std::to_string(child.pid)), std::string::npos) << stacks;
   EXPECT_NE(stacks.find("#0 "), std::string::npos) << stacks;
   EXPECT_NE(stacks.find("nanosleep"), std::string::npos) << stacks;
+  EXPECT_EQ(stacks.find("did not finish in time"), std::string::npos) << stacks;
   // gdb detached: the child sleeps on (in restart_syscall, its sleep interrupted by the attach).
   EXPECT_EQ(::waitpid(child.pid, nullptr, WNOHANG), 0);
+  const auto threads = msl::launcher::group_threads(child.pid);
+  ASSERT_EQ(threads.size(), 1u);
+  EXPECT_EQ(threads[0].state, 'S') << msl::launcher::format_threads(threads);
+}
+
+TEST(StuckReport, AGdbThatTakesTooLongIsEndedAndItsProcessGoesOn) {
+  const std::string gdb = msl::launcher::find_on_path("gdb");
+  if (gdb.empty()) GTEST_SKIP() << "gdb is not installed";
+  SleepingChild child;
+  ASSERT_TRUE(child.sleeping());
+  // A deadline gdb cannot meet: it is killed, the report says so, and the child is not left stopped.
+  const std::string stacks = capture({child.pid}, gdb, 0.0);
+  EXPECT_NE(stacks.find("did not finish in time"), std::string::npos) << stacks;
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const auto threads = msl::launcher::group_threads(child.pid);
   ASSERT_EQ(threads.size(), 1u);
   EXPECT_EQ(threads[0].state, 'S') << msl::launcher::format_threads(threads);

@@ -262,6 +262,32 @@ TEST(Supervisor, EscalatesSigintToSigtermToSigkillOnTimeouts) {
   EXPECT_EQ(h.sup.exit_code(), 1);
 }
 
+TEST(Supervisor, TheSigtermTimerStartsWhenTheRunnerSendsIt) {
+  // GIVEN a process that ignores SIGINT (stop 2 s, kill 1 s), whose threads the runner records for 0.4 s
+  Harness h(deployment({process("stubborn")}));
+  h.step();
+  h.sup.request_stop(h.now, "test");
+  h.step();
+  h.now += 2s;
+  ASSERT_TRUE(h.step().at(0).report_stuck);
+  h.now += 400ms;
+  h.sup.on_signal_sent(0, SIGTERM, h.now);
+  // THEN SIGKILL comes kill_timeout_s after the SIGTERM went out, and the failure says how long SIGINT was
+  // ignored in truth
+  EXPECT_EQ(*h.sup.next_deadline() - h.now, 1s);
+  h.advance(1s);
+  EXPECT_EQ(h.log.back(), "SIGKILL stubborn");
+  h.sup.on_exit(0, ExitStatus::killed(SIGKILL), h.now);
+  h.step();
+  ASSERT_EQ(h.sup.failures().size(), 1u);
+  EXPECT_EQ(h.sup.failures()[0],
+            "stubborn: ignored SIGINT for 2.4 s and SIGTERM for 1.0 s; ended by SIGKILL");
+  // A late report of a signal that is not the last one sent changes nothing.
+  h.sup.on_signal_sent(0, SIGTERM, h.now + 5s);
+  EXPECT_EQ(h.sup.failures()[0],
+            "stubborn: ignored SIGINT for 2.4 s and SIGTERM for 1.0 s; ended by SIGKILL");
+}
+
 TEST(Supervisor, StoppedBySigtermIsNotClean) {
   Harness h(deployment({process("slow")}));
   h.step();

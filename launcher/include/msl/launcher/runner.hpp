@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "msl/launcher/output.hpp"
+#include "msl/launcher/stuck_report.hpp"
 #include "msl/launcher/supervisor.hpp"
 
 namespace msl::launcher {
@@ -54,6 +55,13 @@ class Runner {
     int level;
     std::string message;
   };
+  struct StuckReport {
+    std::size_t process = 0;
+    int group = 0;
+    int signal = 0;      ///< sent when the report is done
+    std::string header;  ///< the threads, taken when it was found stuck
+    std::unique_ptr<StackCapture> stacks;
+  };
 
   bool prepare_log_dir();
   void execute(const std::vector<Action>& actions, TimePoint now);
@@ -65,8 +73,11 @@ class Runner {
   void write_status_file(TimePoint now);
   void launcher_message(const std::string& text, bool error);
   void kill_leftover_groups();
-  /// Logs what every thread of a process group that ignored SIGINT is doing (stuck_report.hpp).
-  void report_stuck(std::size_t process, int group);
+  /// A process that ignored SIGINT: its threads now (stuck_report.hpp), its stacks from gdb while the loop
+  /// goes on; then the report goes to its log and `signal` to its group, and the supervisor's timer starts.
+  void start_stuck_report(std::size_t process, int group, int signal, TimePoint now);
+  void finish_stuck_report(std::size_t process, TimePoint now);
+  void finish_stuck_reports(TimePoint now, bool all);  ///< those whose stacks are in (all: every one)
   void drain_streams(int timeout_ms);
 
   Supervisor& supervisor_;
@@ -86,6 +97,7 @@ class Runner {
   bool keyboard_ = false;
   termios saved_termios_{};
   std::string pid_file_;
+  std::vector<StuckReport> stuck_;
 };
 
 }  // namespace msl::launcher

@@ -4,6 +4,7 @@
 // and its call instead of leaving only "ignored SIGINT for 5.0 s".
 #pragma once
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -30,10 +31,37 @@ std::string summarize_threads(const std::vector<ThreadState>& threads);
 /// One line per thread: "  pid 12 tid 14 (dds.udp.7412) S in recvfrom".
 std::string format_threads(const std::vector<ThreadState>& threads);
 
-/// gdb's "thread apply all bt" of each process in `pids` (at most max_processes), each bounded by
-/// timeout_s; a line saying gdb is missing when `gdb` is empty.
-std::string process_stacks(const std::vector<int>& pids, const std::string& gdb, double timeout_s,
-                           std::size_t max_processes = 4);
+/// gdb's "thread apply all bt" of some processes, taken without blocking the caller: poll fds() and call
+/// read() when they are ready; done() once every gdb ended or the deadline passed; finish() ends the rest
+/// and gives the stacks. With `gdb` empty it is done at once and says gdb is missing.
+class StackCapture {
+ public:
+  using Clock = std::chrono::steady_clock;
+  StackCapture(const std::vector<int>& pids, const std::string& gdb, double timeout_s, Clock::time_point now,
+               std::size_t max_processes = 4);
+  ~StackCapture();
+  StackCapture(const StackCapture&) = delete;
+  StackCapture& operator=(const StackCapture&) = delete;
+
+  std::vector<int> fds() const;
+  void read();
+  bool done(Clock::time_point now) const;
+  Clock::time_point deadline() const { return deadline_; }
+  /// Kills the gdbs still running, reaps them, and returns each process's stacks, indented.
+  std::string finish();
+
+ private:
+  struct Run {
+    int pid = 0;  // the traced process
+    int gdb_pid = -1;
+    int fds[2] = {-1, -1};
+    std::string output;
+  };
+  std::vector<Run> runs_;
+  std::string missing_;
+  Clock::time_point deadline_;
+  bool finished_ = false;
+};
 
 /// The path of `name` on $PATH, or "".
 std::string find_on_path(const std::string& name);

@@ -91,6 +91,9 @@ class Supervisor {
   std::vector<Action> step(TimePoint now);
 
   void on_started(std::size_t process, int pid, TimePoint now);
+  /// The kSignal action's signal went out only now (the caller first recorded what the process was doing):
+  /// its escalation timer starts here.
+  void on_signal_sent(std::size_t process, int signal, TimePoint now);
   void on_start_failed(std::size_t process, const std::string& error, TimePoint now);
   void on_exit(std::size_t process, ExitStatus status, TimePoint now);
   /// A /diagnostics heartbeat of the process (DiagnosticStatus.level: 0 OK, 1 WARN, 2 ERROR, 3 STALE).
