@@ -5,7 +5,6 @@
 #include <optional>
 #include <vector>
 
-#include "msl/trajectory_estimator/drag_learning.hpp"
 #include "msl/trajectory_estimator/motion_model.hpp"
 #include "msl/trajectory_estimator/params.hpp"
 #include "msl/trajectory_estimator/pose_bias.hpp"
@@ -41,7 +40,6 @@ struct MlResult {
   double normalized_cost = 0.0;  ///< chi2 / dof (about 1 for a consistent fit)
   int measurements = 0;          ///< N
   int iterations = 0;            ///< Ceres iterations
-  DragPrior drag_prior;          ///< the Cd prior of the fit (sigma 0 when Cd is not estimated)
   MlVerdict verdict;
 };
 
