@@ -224,7 +224,8 @@ std::vector<Action> Supervisor::step(TimePoint now) {
       ProcessStatus& s = status_[i];
       if (s.state == ProcessState::kRunning && (ignore_order_ || dependents_terminal(i))) {
         signal(i, SIGINT, now, &actions);
-      } else if (s.state == ProcessState::kStopping && now >= s.next_signal_at && s.stop_signal != SIGKILL) {
+      } else if (s.state == ProcessState::kStopping && now >= s.next_signal_at && s.stop_signal != SIGKILL &&
+                 !s.signal_pending) {
         const int next = s.stop_signal == SIGINT ? SIGTERM : SIGKILL;
         const double waited = elapsed_s(s.stop_signal_at, now);
         const bool report = next == SIGTERM && !ignore_order_;  // not when the user hurries
@@ -233,6 +234,7 @@ std::vector<Action> Supervisor::step(TimePoint now) {
                   signal_name(next) + (report ? " once what it does is recorded" : ""));
         signal(i, next, now, &actions);
         actions.back().report_stuck = report;
+        s.signal_pending = report;
       }
     }
   }
@@ -251,7 +253,8 @@ void Supervisor::on_started(std::size_t i, int pid, TimePoint now) {
 
 void Supervisor::on_signal_sent(std::size_t i, int sig, TimePoint now) {
   ProcessStatus& s = status_[i];
-  if (s.state != ProcessState::kStopping || s.stop_signal != sig) return;
+  if (s.state != ProcessState::kStopping || s.stop_signal != sig || !s.signal_pending) return;
+  s.signal_pending = false;
   const ProcessSpec& spec = deployment_.processes[i];
   s.stop_signal_at = now;
   if (sig == SIGTERM) s.sigterm_at = now;
@@ -375,7 +378,7 @@ void Supervisor::escalate(TimePoint now) {
   if (!stopping_) return request_stop(now, "escalated");
   ignore_order_ = true;
   for (auto& s : status_)
-    if (s.state == ProcessState::kStopping) s.next_signal_at = now;
+    if (s.state == ProcessState::kStopping) s.next_signal_at = now, s.signal_pending = false;
   event(Event::Severity::kWarn, status_.size(), "stop escalated: signalling every process now");
 }
 
@@ -398,7 +401,8 @@ std::optional<TimePoint> Supervisor::next_deadline() const {
     const ProcessStatus& s = status_[i];
     const ProcessSpec& spec = deployment_.processes[i];
     if (s.state == ProcessState::kBackoff) consider(s.next_start_at);
-    if (s.state == ProcessState::kStopping && s.stop_signal != SIGKILL) consider(s.next_signal_at);
+    if (s.state == ProcessState::kStopping && s.stop_signal != SIGKILL && !s.signal_pending)
+      consider(s.next_signal_at);
     if (s.state == ProcessState::kRunning && s.pid != 0 && spec.health.enabled && !s.was_healthy)
       consider(s.started_at + seconds(spec.health.timeout_s));
   }

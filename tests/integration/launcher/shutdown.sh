@@ -43,9 +43,9 @@ cat "$work/err"
 echo "launcher exit code $rc after $elapsed ms"
 [ "$rc" -eq 1 ] || fail "exit code $rc, expected 1 (unclean stops)"
 # SIGTERM goes once gdb has the stacks (a few tenths of a second): SIGINT was ignored a little longer than
-# stop_timeout_s.
+# stop_timeout_s; gdb's CPU can make the loop's next SIGKILL a little late too.
 grep -q "FAILED deaf: ignored SIGINT for 1\.[0-9] s; ended by SIGTERM" "$work/err" || fail "deaf not named"
-grep -q "FAILED stubborn: ignored SIGINT for [0-9.]* s and SIGTERM for 0.5 s; ended by SIGKILL" "$work/err" ||
+grep -q "FAILED stubborn: ignored SIGINT for [0-9.]* s and SIGTERM for 0\.[5-9] s; ended by SIGKILL" "$work/err" ||
   fail "stubborn not named"
 grep -q "FAILED polite" "$work/err" && fail "polite stopped cleanly but was reported"
 # Reverse order: polite's SIGINT only after deaf's SIGTERM ended it.

@@ -41,6 +41,7 @@ struct Harness {
   Supervisor sup;
   int next_pid = 100;
   std::vector<std::string> log;  // "start a", "SIGINT a", ...
+  bool report_at_once = true;    // a stuck process's report takes no time: its signal goes out at once
 
   std::vector<Action> step() {
     std::vector<Action> all;
@@ -54,6 +55,7 @@ struct Harness {
           sup.on_started(a.process, next_pid++, now);
         } else {
           log.push_back(signal_name(a.signal) + " " + name);
+          if (a.report_stuck && report_at_once) sup.on_signal_sent(a.process, a.signal, now);
         }
         all.push_back(a);
       }
@@ -263,14 +265,18 @@ TEST(Supervisor, EscalatesSigintToSigtermToSigkillOnTimeouts) {
 }
 
 TEST(Supervisor, TheSigtermTimerStartsWhenTheRunnerSendsIt) {
-  // GIVEN a process that ignores SIGINT (stop 2 s, kill 1 s), whose threads the runner records for 0.4 s
+  // GIVEN a process that ignores SIGINT (stop 2 s, kill 1 s), whose threads the runner records for 1.4 s
   Harness h(deployment({process("stubborn")}));
+  h.report_at_once = false;
   h.step();
   h.sup.request_stop(h.now, "test");
   h.step();
   h.now += 2s;
   ASSERT_TRUE(h.step().at(0).report_stuck);
-  h.now += 400ms;
+  // ... however long that takes, nothing escalates before the SIGTERM went out
+  EXPECT_FALSE(h.sup.next_deadline());
+  h.advance(1400ms);
+  EXPECT_EQ(h.log.back(), "SIGTERM stubborn");
   h.sup.on_signal_sent(0, SIGTERM, h.now);
   // THEN SIGKILL comes kill_timeout_s after the SIGTERM went out, and the failure says how long SIGINT was
   // ignored in truth
@@ -281,11 +287,25 @@ TEST(Supervisor, TheSigtermTimerStartsWhenTheRunnerSendsIt) {
   h.step();
   ASSERT_EQ(h.sup.failures().size(), 1u);
   EXPECT_EQ(h.sup.failures()[0],
-            "stubborn: ignored SIGINT for 2.4 s and SIGTERM for 1.0 s; ended by SIGKILL");
+            "stubborn: ignored SIGINT for 3.4 s and SIGTERM for 1.0 s; ended by SIGKILL");
   // A late report of a signal that is not the last one sent changes nothing.
   h.sup.on_signal_sent(0, SIGTERM, h.now + 5s);
   EXPECT_EQ(h.sup.failures()[0],
-            "stubborn: ignored SIGINT for 2.4 s and SIGTERM for 1.0 s; ended by SIGKILL");
+            "stubborn: ignored SIGINT for 3.4 s and SIGTERM for 1.0 s; ended by SIGKILL");
+}
+
+TEST(Supervisor, ASecondStopRequestDoesNotWaitForAReport) {
+  Harness h(deployment({process("stubborn")}));
+  h.report_at_once = false;
+  h.step();
+  h.sup.request_stop(h.now, "test");
+  h.step();
+  h.now += 2s;
+  ASSERT_TRUE(h.step().at(0).report_stuck);  // SIGTERM, its report under way
+  h.now += 100ms;
+  h.sup.escalate(h.now);
+  h.step();
+  EXPECT_EQ(h.log.back(), "SIGKILL stubborn");
 }
 
 TEST(Supervisor, StoppedBySigtermIsNotClean) {

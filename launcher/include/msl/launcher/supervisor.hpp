@@ -68,12 +68,13 @@ struct ProcessStatus {
   int starts = 0;                ///< successful starts so far
   int consecutive_respawns = 0;  ///< respawns since the last run that lasted reset_after_s
   TimePoint started_at{};
-  TimePoint next_start_at{};   ///< kBackoff: when the respawn happens
-  int stop_signal = 0;         ///< last stop signal sent (0 = none)
-  TimePoint stop_signal_at{};  ///< when it was sent
-  TimePoint sigint_at{};       ///< when this stop began
-  TimePoint sigterm_at{};      ///< when SIGTERM was sent (if it was)
-  TimePoint next_signal_at{};  ///< kStopping: when to escalate
+  TimePoint next_start_at{};    ///< kBackoff: when the respawn happens
+  int stop_signal = 0;          ///< last stop signal sent (0 = none)
+  TimePoint stop_signal_at{};   ///< when it was sent
+  TimePoint sigint_at{};        ///< when this stop began
+  TimePoint sigterm_at{};       ///< when SIGTERM was sent (if it was)
+  TimePoint next_signal_at{};   ///< kStopping: when to escalate
+  bool signal_pending = false;  ///< the runner records what it does first: no escalation until on_signal_sent
   std::optional<ExitStatus> last_exit;
   bool healthy = false;      ///< this run's last heartbeat said OK
   bool was_healthy = false;  ///< this run has said OK at least once
@@ -91,8 +92,8 @@ class Supervisor {
   std::vector<Action> step(TimePoint now);
 
   void on_started(std::size_t process, int pid, TimePoint now);
-  /// The kSignal action's signal went out only now (the caller first recorded what the process was doing):
-  /// its escalation timer starts here.
+  /// The signal of a kSignal action with report_stuck went out only now (the caller first recorded what the
+  /// process was doing): its escalation timer starts here, not before.
   void on_signal_sent(std::size_t process, int signal, TimePoint now);
   void on_start_failed(std::size_t process, const std::string& error, TimePoint now);
   void on_exit(std::size_t process, ExitStatus status, TimePoint now);
