@@ -231,9 +231,6 @@ void Runner::execute(const std::vector<Action>& actions, TimePoint now) {
 void Runner::start_stuck_report(std::size_t process, int group, int signal, TimePoint now) {
   const std::string& name = supervisor_.deployment().processes[process].name;
   const std::vector<ThreadState> threads = group_threads(group);
-  std::vector<int> pids;
-  for (const auto& t : threads)
-    if (std::find(pids.begin(), pids.end(), t.pid) == pids.end()) pids.push_back(t.pid);
   const std::string gdb = find_on_path("gdb");
   StuckReport r;
   r.process = process;
@@ -242,7 +239,7 @@ void Runner::start_stuck_report(std::size_t process, int group, int signal, Time
   r.header = "----- " + wall_time() + " msl-launch: " + name + " did not stop on SIGINT; " +
              summarize_threads(threads) + ":\n" + format_threads(threads);
   // gdb stops each process for a moment, at most 10 s; the other processes' stops go on meanwhile.
-  r.stacks = std::make_unique<StackCapture>(pids, gdb, 10.0, now);
+  r.stacks = std::make_unique<StackCapture>(thread_pids(threads), gdb, 10.0, now);
   launcher_message(name + ": did not stop on SIGINT; " + summarize_threads(threads) +
                        (gdb.empty() ? " (threads in " : " (threads and stacks in ") +
                        (fs::path(supervisor_.deployment().log_dir) / (name + ".log")).string() + ")",

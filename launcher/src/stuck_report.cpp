@@ -12,9 +12,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <tuple>
 
+#include "msl/launcher/deployment.hpp"
 #include "msl/launcher/spawn.hpp"
 
 namespace msl::launcher {
@@ -146,13 +148,17 @@ std::vector<ThreadState> group_threads(int group, const std::string& proc_root) 
   return out;
 }
 
+std::vector<int> thread_pids(const std::vector<ThreadState>& threads) {
+  std::vector<int> pids;
+  for (const auto& t : threads)
+    if (std::find(pids.begin(), pids.end(), t.pid) == pids.end()) pids.push_back(t.pid);
+  return pids;
+}
+
 std::string summarize_threads(const std::vector<ThreadState>& threads) {
   std::map<std::string, int> by_call;
-  std::vector<int> pids;
-  for (const auto& t : threads) {
-    ++by_call[t.syscall.empty() ? "unknown" : t.syscall];
-    if (std::find(pids.begin(), pids.end(), t.pid) == pids.end()) pids.push_back(t.pid);
-  }
+  for (const auto& t : threads) ++by_call[t.syscall.empty() ? "unknown" : t.syscall];
+  const std::vector<int> pids = thread_pids(threads);
   std::vector<std::pair<std::string, int>> sorted(by_call.begin(), by_call.end());
   std::stable_sort(sorted.begin(), sorted.end(),
                    [](const auto& a, const auto& b) { return a.second > b.second; });
@@ -263,15 +269,12 @@ std::string StackCapture::finish() {
 }
 
 std::string find_on_path(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  std::istringstream dirs(path ? path : "");
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    if (dir.empty()) continue;
-    const fs::path candidate = fs::path(dir) / name;
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
-  }
-  return "";
+  ExecutableSearch search;
+  search.getenv = [](const std::string& key) -> std::optional<std::string> {
+    const char* value = std::getenv(key.c_str());
+    return value ? std::optional<std::string>(value) : std::nullopt;
+  };
+  return search.find(name).value_or("");
 }
 
 }  // namespace msl::launcher

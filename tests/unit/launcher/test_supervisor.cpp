@@ -264,15 +264,21 @@ TEST(Supervisor, EscalatesSigintToSigtermToSigkillOnTimeouts) {
   EXPECT_EQ(h.sup.exit_code(), 1);
 }
 
-TEST(Supervisor, TheSigtermTimerStartsWhenTheRunnerSendsIt) {
-  // GIVEN a process that ignores SIGINT (stop 2 s, kill 1 s), whose threads the runner records for 1.4 s
-  Harness h(deployment({process("stubborn")}));
+// A process that ignored its SIGINT for stop_timeout_s (2 s): its SIGTERM decided, the runner's report of
+// what it does under way.
+void until_stuck_report(Harness& h) {
   h.report_at_once = false;
   h.step();
   h.sup.request_stop(h.now, "test");
   h.step();
   h.now += 2s;
   ASSERT_TRUE(h.step().at(0).report_stuck);
+}
+
+TEST(Supervisor, TheSigtermTimerStartsWhenTheRunnerSendsIt) {
+  // GIVEN a process that ignores SIGINT (stop 2 s, kill 1 s), whose threads the runner records for 1.4 s
+  Harness h(deployment({process("stubborn")}));
+  until_stuck_report(h);
   // ... however long that takes, nothing escalates before the SIGTERM went out
   EXPECT_FALSE(h.sup.next_deadline());
   h.advance(1400ms);
@@ -296,12 +302,7 @@ TEST(Supervisor, TheSigtermTimerStartsWhenTheRunnerSendsIt) {
 
 TEST(Supervisor, ASecondStopRequestDoesNotWaitForAReport) {
   Harness h(deployment({process("stubborn")}));
-  h.report_at_once = false;
-  h.step();
-  h.sup.request_stop(h.now, "test");
-  h.step();
-  h.now += 2s;
-  ASSERT_TRUE(h.step().at(0).report_stuck);  // SIGTERM, its report under way
+  until_stuck_report(h);
   h.now += 100ms;
   h.sup.escalate(h.now);
   h.step();

@@ -21,8 +21,11 @@ struct ThreadState {
 /// Threads of every process whose process group is `group`, by pid then tid. proc_root: for tests.
 std::vector<ThreadState> group_threads(int group, const std::string& proc_root = "/proc");
 
-/// "clock_nanosleep" for an x86-64 system call number seen in /proc (the common blocking ones), else
-/// "syscall N".
+/// The distinct processes of `threads`, in their order.
+std::vector<int> thread_pids(const std::vector<ThreadState>& threads);
+
+/// "clock_nanosleep" for a system call number of this architecture seen in /proc (the common blocking ones),
+/// else "syscall N".
 std::string syscall_name(long number);
 
 /// "3 threads in 1 process: 2 in futex, 1 in epoll_wait"
@@ -63,7 +66,7 @@ class StackCapture {
   bool finished_ = false;
 };
 
-/// The path of `name` on $PATH, or "".
+/// The path of executable `name` on $PATH (ExecutableSearch), or "".
 std::string find_on_path(const std::string& name);
 
 }  // namespace msl::launcher
