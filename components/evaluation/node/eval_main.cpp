@@ -245,6 +245,9 @@ int main(int argc, char** argv) {
             static_cast<std::size_t>(metrics.robots[r].detection.frames_processed),
             metrics.robots[r].confirmed_tracks.size(), metrics.robots[r].false_tracks.size(),
             static_cast<double>(run.layout.robots[r].clock_offset_ns) * 1e-6);
+      for (std::size_t r = 0; r < run.robots.size(); ++r)
+        if (const std::string m = msl::evaluation::describe(metrics.robots[r].measurement); !m.empty())
+          std::printf("msl-eval: %s: %s\n", run.layout.robots[r].name.c_str(), m.c_str());
       std::printf("msl-eval: team: %llu frames fused, %llu late, %zu tracks confirmed, %zu false\n",
                   static_cast<unsigned long long>(c.frames_released),
                   static_cast<unsigned long long>(c.frames_late), metrics.team.confirmed_tracks.size(),
@@ -293,6 +296,8 @@ int main(int argc, char** argv) {
     if (run.frames_unreadable)
       std::printf("msl-eval: %zu images unreadable and skipped (named above and in metrics.json)\n",
                   run.frames_unreadable);
+    if (const std::string m = msl::evaluation::describe(metrics.measurement); !m.empty())
+      std::printf("msl-eval: %s\n", m.c_str());
     if (metrics.has_truth)
       std::printf("msl-eval: %llu /ball/tracks frames\n%s",
                   static_cast<unsigned long long>(metrics.detection.frames_processed), metrics.table.c_str());

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "msl/trajectory_estimator/chi_square.hpp"
+#include "msl/trajectory_estimator/measurement.hpp"
 
 namespace msl::evaluation {
 
@@ -72,7 +73,79 @@ std::string nis_json(const NisStats& s) {
   return o.str();
 }
 
+MeasurementStats measurement_stats(const RunResult& run) {
+  MeasurementStats s;
+  const auto truths = ball_truths(run);
+  const geometry::PinholeCamera camera = pinhole_camera(run.info.camera);
+  const double radius_m = run.ball_radius_m;
+  std::vector<double> radius_px, radius_fraction, range_fraction, range_z, bearing_mrad;
+  for (const FrameRecord& f : run.frames) {
+    if (!f.camera_pose) continue;
+    for (const CandidateRecord& c : f.candidates) {
+      if (c.ball_index < 0 || static_cast<std::size_t>(c.ball_index) >= truths.size()) continue;
+      const auto b = interpolate_truth(*truths[static_cast<std::size_t>(c.ball_index)], f.stamp);
+      if (!b || !ball_in_flight(*b, radius_m)) continue;
+      const Eigen::Vector3d to_ball = b->position - f.camera_pose->translation;
+      const double range = to_ball.norm();
+      if (!(range > radius_m)) continue;
+      const Eigen::Vector3d axis = (f.camera_pose->rotation.inverse() * to_ball).normalized();
+      const auto silhouette = ball_detector::cone_outline_circle(camera, axis, std::asin(radius_m / range));
+      te::BallCandidate bc;
+      bc.u_px = c.u_px;
+      bc.v_px = c.v_px;
+      bc.radius_px = c.radius_px;
+      bc.sigma_center_px = c.centre_sigma_px;
+      bc.sigma_radius_px = c.radius_sigma_px;
+      const auto mr =
+          te::make_measurement(bc, f.stamp, camera, *f.camera_pose, te::MeasurementParams{}, radius_m);
+      if (!silhouette || !mr.measurement) continue;
+      const te::Measurement& z = *mr.measurement;
+      radius_px.push_back(c.radius_px - silhouette->radius);
+      radius_fraction.push_back(radius_px.back() / silhouette->radius);
+      range_fraction.push_back((z.z[0] - range) / range);
+      range_z.push_back((z.z[0] - range) / std::sqrt(z.covariance(0, 0)));
+      const Eigen::Vector3d ray = (z.point - z.camera_position).normalized();
+      bearing_mrad.push_back(1e3 * std::atan2(ray.cross(to_ball).norm(), ray.dot(to_ball)));
+    }
+  }
+  s.count = radius_px.size();
+  if (s.count == 0) return s;
+  const auto mean = [](const std::vector<double>& v) {
+    double sum = 0.0;
+    for (const double x : v) sum += x;
+    return sum / static_cast<double>(v.size());
+  };
+  const auto quantile = [](std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    return quantile_sorted(v, q);
+  };
+  s.radius_error_mean_px = mean(radius_px);
+  s.radius_error_median_px = quantile(radius_px, 0.5);
+  s.radius_error_mean_fraction = mean(radius_fraction);
+  s.range_error_mean_fraction = mean(range_fraction);
+  s.range_error_median_fraction = quantile(range_fraction, 0.5);
+  s.range_normalized_mean = mean(range_z);
+  double sq = 0.0;
+  for (const double x : range_z) sq += x * x;
+  s.range_normalized_rms = std::sqrt(sq / static_cast<double>(range_z.size()));
+  s.bearing_error_median_mrad = quantile(bearing_mrad, 0.5);
+  s.bearing_error_p95_mrad = quantile(bearing_mrad, 0.95);
+  return s;
+}
+
 }  // namespace
+
+std::string describe(const MeasurementStats& s) {
+  if (s.count == 0) return {};
+  char b[256];
+  std::snprintf(
+      b, sizeof b,
+      "%zu candidates of the ball in flight: range from the radius %+.2f %% (median, %+.2f %% mean, "
+      "%.2f of its sigma RMS), bearing %.2f mrad (median)",
+      s.count, 100.0 * s.range_error_median_fraction, 100.0 * s.range_error_mean_fraction,
+      s.range_normalized_rms, s.bearing_error_median_mrad);
+  return b;
+}
 
 NisStats nis_stats(std::vector<double> values, double dof) {
   NisStats s;
@@ -198,6 +271,7 @@ Metrics compute_metrics(const RunResult& run, double match_radius_m, TimeNs fram
       if (tracks.count(t.id) && tracks[t.id].ball) ball.push_back(t.nis);
     }
   }
+  if (m.has_truth) m.measurement = measurement_stats(run);
   m.nis_all = nis_stats(all);
   m.nis_ball = nis_stats(ball);
   m.table = evaluator.report(true);
@@ -341,6 +415,17 @@ std::string metrics_json(const Metrics& m, const RunResult& run) {
     << ", \"ball_visible_frames\": " << d.ball_visible_frames
     << ", \"ball_detected_frames\": " << d.ball_detected_frames
     << ", \"other_candidates\": " << d.other_candidates << "},\n";
+  const MeasurementStats& ms = m.measurement;
+  o << "  \"measurement\": {\"count\": " << ms.count
+    << ", \"radius_error_mean_px\": " << num(ms.radius_error_mean_px)
+    << ", \"radius_error_median_px\": " << num(ms.radius_error_median_px)
+    << ", \"radius_error_mean_fraction\": " << num(ms.radius_error_mean_fraction)
+    << ", \"range_error_mean_fraction\": " << num(ms.range_error_mean_fraction)
+    << ", \"range_error_median_fraction\": " << num(ms.range_error_median_fraction)
+    << ", \"range_normalized_mean\": " << num(ms.range_normalized_mean)
+    << ", \"range_normalized_rms\": " << num(ms.range_normalized_rms)
+    << ", \"bearing_error_median_mrad\": " << num(ms.bearing_error_median_mrad)
+    << ", \"bearing_error_p95_mrad\": " << num(ms.bearing_error_p95_mrad) << "},\n";
   o << "  \"unreadable_images\": [";
   for (std::size_t i = 0; i < run.unreadable.size(); ++i) o << (i ? ", " : "") << quoted(run.unreadable[i]);
   o << "],\n";

@@ -5,6 +5,8 @@
 #                    <= 0.02 m on the last frame, one track id for the flight, no false confirmed track
 #   high_lob_s101:   track within 8 frames, <= 0.30 m at 20 frames, <= 0.10 m on the last frame, no false
 #                    confirmed track, Cd on the ball's track within 0.05 of the true 0.35
+#   both:            the range from the candidates' radius within 1 % of the truth, the bearing within 1 mrad
+#                    (medians over the ball in flight)
 # usage: foreign.sh BIN SOURCE_DIR
 source "$(dirname "$0")/../lib.sh"
 source "$(dirname "$0")/../flight_table.sh"
@@ -39,6 +41,13 @@ judge() {  # name frames e10 e20 elast cd
   le "$elast" "$llast" || { echo "FAIL: $name: @last $elast > $llast" >&2; failed=1; }
   [ "$ft" = 0 ] || { echo "FAIL: $name: $ft false tracks" >&2; failed=1; }
   [ "$ball_tracks" = 1 ] || { echo "FAIL: $name: $ball_tracks track ids on the ball" >&2; failed=1; }
+  # The measurements themselves: the range from the radius and the bearing of the ball in flight.
+  local range bearing
+  range=$(sed -nE 's/.*in flight: range from the radius ([-+0-9.]+) % \(median.*/\1/p' "$TMP/$name.log")
+  bearing=$(sed -nE 's/.*in flight: .*bearing ([0-9.]+) mrad \(median\).*/\1/p' "$TMP/$name.log")
+  echo "$name: range from the radius ${range:-?} % (median), bearing ${bearing:-?} mrad (median)"
+  awk -v r="${range:-99}" -v b="${bearing:-99}" 'BEGIN { if (r < 0) r = -r; exit !(r <= 1.0 && b <= 1.0) }' ||
+    { echo "FAIL: $name: range ${range:-?} % or bearing ${bearing:-?} mrad beyond 1 % / 1 mrad" >&2; failed=1; }
   if [ "$cd" != - ]; then
     awk -v a="${cd_est:-9}" -v b="$cd" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 0.05) }' ||
       { echo "FAIL: $name: Cd ${cd_est:-?} not within 0.05 of $cd" >&2; failed=1; }

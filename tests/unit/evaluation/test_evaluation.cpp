@@ -356,6 +356,59 @@ TEST(OfflineMetrics, FlightsDetectionsFalseTracksAndNis) {
   EXPECT_NE(m.table.find("flight"), std::string::npos);
 }
 
+// GIVEN a camera at (-9, 0, 0.7) looking along +x and candidates that are the true ball's silhouette circle
+// (ball_detector::cone_outline_circle), once exact and once with the radius 2 % too large
+// THEN the measurement stats see no error, then a range 2 % short with the bearing untouched.
+TEST(OfflineMetrics, MeasurementStatsSeeARadiusBias) {
+  const auto run_with_radius_scale = [](double scale) -> MeasurementStats {
+    RunResult run = synthetic_run();
+    run.info.camera = camera_driver::CameraCalibration{};
+    run.info.camera.distortion = {-0.05, 0.01, 0, 0, 0};
+    const geometry::PinholeCamera camera = pinhole_camera(run.info.camera);
+    // Optical frame (z forward, x right, y down) to world (x forward, y left, z up).
+    Eigen::Matrix3d r;
+    r << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+    const geometry::Pose3 pose(Eigen::Quaterniond(r), Eigen::Vector3d(-9, 0, 0.7));
+    for (FrameRecord& f : run.frames) {
+      f.camera_pose = pose;
+      for (CandidateRecord& c : f.candidates) {
+        if (!c.ball) continue;
+        const Eigen::Vector3d to_ball = truth_at(f.stamp).position - pose.translation;
+        const auto circle = ball_detector::cone_outline_circle(
+            camera, pose.rotation.inverse() * to_ball.normalized(), std::asin(kR / to_ball.norm()));
+        if (!circle) {
+          ADD_FAILURE() << "the ball is not in front of the camera";
+          continue;
+        }
+        c.u_px = circle->u;
+        c.v_px = circle->v;
+        c.radius_px = scale * circle->radius;
+        c.centre_sigma_px = c.radius_sigma_px = 0.1;
+      }
+    }
+    return compute_metrics(run).measurement;
+  };
+  const MeasurementStats exact = run_with_radius_scale(1.0), big = run_with_radius_scale(1.02);
+  EXPECT_GT(exact.count, 20u);
+  EXPECT_EQ(big.count, exact.count);
+  EXPECT_NEAR(exact.radius_error_mean_px, 0.0, 1e-3);
+  EXPECT_NEAR(exact.range_error_mean_fraction, 0.0, 1e-3);
+  EXPECT_NEAR(exact.range_normalized_mean, 0.0, 0.05);
+  // Off the axis a silhouette's circle centre is not quite on the ball centre's ray (0.15 mrad at most here).
+  EXPECT_LT(exact.bearing_error_p95_mrad, 0.3);
+  EXPECT_NEAR(big.radius_error_mean_fraction, 0.02, 1e-4);
+  EXPECT_NEAR(big.range_error_median_fraction, 1.0 / 1.02 - 1.0, 2e-3);
+  EXPECT_NEAR(big.range_error_mean_fraction, 1.0 / 1.02 - 1.0, 2e-3);
+  EXPECT_LT(big.range_normalized_mean, -1.0);  // 2 % is more than the 0.1 px radius sigma explains
+  EXPECT_NEAR(big.bearing_error_p95_mrad, exact.bearing_error_p95_mrad, 1e-3);
+  EXPECT_NE(describe(big).find("range from the radius -1.96 % (median"), std::string::npos) << describe(big);
+  // And a run without truth has none.
+  RunResult no_truth = synthetic_run();
+  no_truth.ball_truth.clear();
+  EXPECT_EQ(compute_metrics(no_truth).measurement.count, 0u);
+  EXPECT_EQ(describe(MeasurementStats{}), "");
+}
+
 TEST(OfflineMetrics, NoTruthNoFlightsNoFalseTracks) {
   RunResult run = synthetic_run();
   run.ball_truth.clear();
@@ -535,6 +588,11 @@ TEST(RunDataset, KeeperLobEndToEnd) {
   ASSERT_TRUE(f.result.error_last_frame);
   EXPECT_LT(*f.result.error_last_frame, 0.15) << m.table;
   EXPECT_TRUE(m.false_tracks.empty()) << m.table;
+  // The rendered ball's range from its radius is unbiased to 1 % and the bearing to a milliradian.
+  EXPECT_GT(m.measurement.count, 15u);
+  EXPECT_LT(std::abs(m.measurement.range_error_median_fraction), 0.01);
+  EXPECT_LT(m.measurement.bearing_error_median_mrad, 1.0);
+  EXPECT_LT(m.measurement.range_normalized_rms, 1.5);
   fs::remove_all(d);
 }
 

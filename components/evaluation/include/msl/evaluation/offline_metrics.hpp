@@ -39,6 +39,26 @@ struct DetectionStats {
   std::size_t other_candidates = 0;        ///< candidates not matching the true ball (truth only)
 };
 
+/// How the ball candidates measure the true ball (truth only): the range from the radius and the bearing of
+/// the centre against the true ball seen from the fused camera pose. A range bias that depends on the range
+/// is what a fitted Cd absorbs; this separates the detector's share from the estimator's.
+struct MeasurementStats {
+  std::size_t count = 0;  ///< candidates matched to a ball in flight (ball_in_flight), with a camera pose
+  double radius_error_mean_px = 0.0;  ///< fitted radius - true silhouette radius [px]
+  double radius_error_median_px = 0.0;
+  double radius_error_mean_fraction = 0.0;  ///< ... over the true radius [-]
+  double range_error_mean_fraction = 0.0;   ///< (range from the radius - true range) / true range [-]
+  double range_error_median_fraction = 0.0;
+  double range_normalized_mean = 0.0;      ///< range error / its sigma (the estimator's R_k) [-]
+  double range_normalized_rms = 0.0;       ///< ~1 when the sigmas are honest [-]
+  double bearing_error_median_mrad = 0.0;  ///< angle between measured and true ray [mrad]
+  double bearing_error_p95_mrad = 0.0;
+};
+
+/// One line: "39 candidates of the ball in flight: range from the radius -0.25 % (median, -0.36 % mean,
+/// 0.65 of its sigma RMS), bearing 0.28 mrad (median)"; empty without candidates.
+std::string describe(const MeasurementStats& s);
+
 /// One flight: the evaluator's result plus the detection-relative timing.
 struct FlightMetrics {
   FlightResult result;
@@ -79,6 +99,7 @@ struct Metrics {
   std::vector<TrackSummary> confirmed_tracks;
   std::vector<std::uint32_t> false_tracks;  ///< confirmed tracks that were not the ball, whole run
   DetectionStats detection;
+  MeasurementStats measurement;
   NisStats nis_all;              ///< every EKF update of every track
   NisStats nis_ball;             ///< EKF updates of tracks that were the ball
   std::string table;             ///< FlightEvaluator::report(): the msl_sim_report table
