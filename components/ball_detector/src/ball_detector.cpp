@@ -11,6 +11,8 @@ namespace msl::ball_detector {
 
 namespace {
 
+using geometry::tangent_basis;
+
 struct EdgePoint {
   double x, y, w;
 };
@@ -123,14 +125,6 @@ CircleFit irls_circle_fit(const std::vector<EdgePoint>& pts, const Eigen::Vector
   return f;
 }
 
-// Orthonormal e1, e2 completing unit `axis` to a right-handed frame, e1 as close to the camera x axis as
-// possible (so a virtual view on the optical axis is the image itself, u right and v down).
-void tangent_basis(const Eigen::Vector3d& axis, Eigen::Vector3d* e1, Eigen::Vector3d* e2) {
-  Eigen::Vector3d t = Eigen::Vector3d::UnitX() - axis * axis.x();
-  *e1 = t.norm() > 1e-6 ? t.normalized() : axis.unitOrthogonal();
-  *e2 = axis.cross(*e1);
-}
-
 struct ConeFit {
   ImageCircle circle;                                 ///< outline circle of the fitted cone [px]
   Eigen::Matrix3d cov = Eigen::Matrix3d::Identity();  ///< of circle u, v, radius [px^2]
@@ -235,39 +229,6 @@ const char* to_string(ImageStatus s) {
       return "truncated";
   }
   return "?";
-}
-
-std::optional<ImageCircle> cone_outline_circle(const geometry::PinholeCamera& camera,
-                                               const Eigen::Vector3d& axis, double half_angle_rad,
-                                               int points) {
-  const Eigen::Vector3d a = axis.normalized();
-  Eigen::Vector3d e1, e2;
-  tangent_basis(a, &e1, &e2);
-  const double ca = std::cos(half_angle_rad), sa = std::sin(half_angle_rad);
-  const int n = std::max(3, points);
-  std::vector<Eigen::Vector2d> px(static_cast<std::size_t>(n));
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (int i = 0; i < n; ++i) {
-    const double phi = 2.0 * M_PI * i / n;
-    const auto q = camera.project(ca * a + sa * (std::cos(phi) * e1 + std::sin(phi) * e2), 1e-3);
-    if (!q) return std::nullopt;
-    px[static_cast<std::size_t>(i)] = *q;
-    mean += *q;
-  }
-  mean /= n;
-  // Kasa fit on centred coordinates (well conditioned): x^2 + y^2 = 2 a x + 2 b y + c.
-  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
-  for (const auto& q : px) {
-    const Eigen::Vector2d d = q - mean;
-    const Eigen::Vector3d row(2 * d.x(), 2 * d.y(), 1.0);
-    ata += row * row.transpose();
-    atb += row * d.squaredNorm();
-  }
-  const Eigen::Vector3d s = ata.ldlt().solve(atb);
-  const double r2 = s(2) + s(0) * s(0) + s(1) * s(1);
-  if (!s.allFinite() || !(r2 > 0)) return std::nullopt;
-  return ImageCircle{mean.x() + s(0), mean.y() + s(1), std::sqrt(r2)};
 }
 
 BallDetector::BallDetector(const DetectorParams& params, const geometry::PinholeCamera& camera)

@@ -22,6 +22,7 @@
 #include <opencv2/core.hpp>
 
 #include "msl/geometry/camera_model.hpp"
+#include "msl/geometry/sphere_outline.hpp"
 
 namespace msl::ball_detector {
 
@@ -105,18 +106,10 @@ struct DetectionResult {
   DetectionDiagnostics diagnostics;
 };
 
-/// A circle in the distorted image [px].
-struct ImageCircle {
-  double u = 0.0, v = 0.0, radius = 0.0;
-};
-
-/// The least-squares (Kasa) circle through `points` samples of the outline of the cone with unit axis `axis`
-/// (camera optical frame) and half-angle `half_angle_rad`, projected through `camera` with its distortion:
-/// for the cone a sphere subtends this is msl::scene::project_sphere's outline circle. None if part of the
-/// outline is not in front of the camera.
-std::optional<ImageCircle> cone_outline_circle(const geometry::PinholeCamera& camera,
-                                               const Eigen::Vector3d& axis, double half_angle_rad,
-                                               int points = 32);
+/// A circle in the distorted image [px], and the least-squares circle through the projected outline of a
+/// cone (for the cone a sphere subtends this is msl::scene::project_sphere's outline circle): geometry's.
+using geometry::cone_outline_circle;
+using geometry::ImageCircle;
 
 /// The detector. Holds scratch buffers and the optional camera model (copyable, no state between images
 /// besides them).
