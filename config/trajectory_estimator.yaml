@@ -13,7 +13,7 @@ measurement:
   radius_sigma_fraction: 0.01    # radius sigma floor as a fraction of the radius (edge-model bias) [-]
   stamp_sigma_s: 0.0006          # image stamp vs true exposure, 1-sigma (+-1 ms uniform); ball motion and camera turn [s]
   pose_timing_sigma_s: 0.0025    # camera heading timing of the pose source (half a 200 Hz sample), x yaw rate [s]
-  distance_model: exact_sphere   # exact_sphere (R / sin alpha) | paper_small_angle (paper eq. 6)
+  distance_model: exact_sphere   # exact_sphere (the cone of the silhouette circle: axis, R / sin alpha) | paper_small_angle (paper eq. 5-6)
 
 physics:
   gravity_mps2: 9.81             # [m/s^2]

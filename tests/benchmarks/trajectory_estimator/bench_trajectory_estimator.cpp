@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include "msl/trajectory_estimator/ekf.hpp"
+#include "msl/trajectory_estimator/measurement.hpp"
 #include "msl/trajectory_estimator/ml_estimator.hpp"
 #include "msl/trajectory_estimator/track_manager.hpp"
 #include "scene_sim.hpp"
@@ -75,6 +76,22 @@ void BM_EkfUpdate(benchmark::State& state) {
 BENCHMARK(BM_EkfUpdate)->Unit(benchmark::kMicrosecond);
 
 // 5 balls in flight (EKF phase) + 15 static distractors (rejected tracks absorbing them) = 20 candidates.
+// One candidate's measurement: the silhouette circle inverted to the ball's cone, R_k by central differences.
+void BM_MakeMeasurement(benchmark::State& state) {
+  const auto camera = sim::default_camera();
+  const geometry::Pose3 pose = sim::static_robot().camera_pose(0.0);
+  const auto c = sim::render(pose.transform(Eigen::Vector3d(1.0, -0.5, 4.0)), pose, camera, nullptr, 0.0);
+  if (!c) {
+    state.SkipWithError("the ball is not in view");
+    return;
+  }
+  for (auto _ : state) {
+    MeasurementResult m = make_measurement(*c, 0, camera, pose, MeasurementParams{}, sim::kBallRadius);
+    benchmark::DoNotOptimize(m);
+  }
+}
+BENCHMARK(BM_MakeMeasurement)->Unit(benchmark::kMicrosecond);
+
 void BM_ManagerStep(benchmark::State& state) {
   std::mt19937 rng(21);
   const auto camera = sim::default_camera();

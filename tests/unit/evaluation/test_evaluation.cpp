@@ -394,13 +394,12 @@ TEST(OfflineMetrics, MeasurementStatsSeeARadiusBias) {
   EXPECT_NEAR(exact.radius_error_mean_px, 0.0, 1e-3);
   EXPECT_NEAR(exact.range_error_mean_fraction, 0.0, 1e-3);
   EXPECT_NEAR(exact.range_normalized_mean, 0.0, 0.05);
-  // Off the axis a silhouette's circle centre is not quite on the ball centre's ray (0.15 mrad at most here).
-  EXPECT_LT(exact.bearing_error_p95_mrad, 0.3);
+  EXPECT_LT(exact.bearing_error_p95_mrad, 0.02);  // the truth is interpolated between 200 Hz samples
   EXPECT_NEAR(big.radius_error_mean_fraction, 0.02, 1e-4);
   EXPECT_NEAR(big.range_error_median_fraction, 1.0 / 1.02 - 1.0, 2e-3);
   EXPECT_NEAR(big.range_error_mean_fraction, 1.0 / 1.02 - 1.0, 2e-3);
-  EXPECT_LT(big.range_normalized_mean, -1.0);  // 2 % is more than the 0.1 px radius sigma explains
-  EXPECT_NEAR(big.bearing_error_p95_mrad, exact.bearing_error_p95_mrad, 1e-3);
+  EXPECT_LT(big.range_normalized_mean, -1.0);   // 2 % is more than the 0.1 px radius sigma explains
+  EXPECT_LT(big.bearing_error_p95_mrad, 0.03);  // the bearing barely depends on the radius
   EXPECT_NE(describe(big).find("range from the radius -1.96 % (median"), std::string::npos) << describe(big);
   // And a run without truth has none.
   RunResult no_truth = synthetic_run();

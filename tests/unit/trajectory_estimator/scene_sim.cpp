@@ -1,5 +1,7 @@
 #include "scene_sim.hpp"
 
+#include "msl/geometry/sphere_outline.hpp"
+
 #include <cmath>
 
 #include <Eigen/LU>
@@ -83,30 +85,18 @@ std::optional<BallCandidate> render(const Eigen::Vector3d& ball_world, const geo
   const Eigen::Vector3d pc = T_wc.inverse().transform(ball_world);
   const double d = pc.norm();
   if (pc.z() < 0.3 || d <= kBallRadius * 1.5) return std::nullopt;
-  const auto centre = camera.project(pc);
-  if (!centre) return std::nullopt;
-  const double alpha = std::asin(kBallRadius / d);
-  const Eigen::Vector3d a = pc / d;
-  const Eigen::Vector3d e1 = a.unitOrthogonal();
-  const Eigen::Vector3d e2 = a.cross(e1);
-  double r = 0.0;
-  constexpr int kSamples = 16;
-  for (int i = 0; i < kSamples; ++i) {
-    const double phi = 2.0 * M_PI * i / kSamples;
-    const Eigen::Vector3d ray =
-        std::cos(alpha) * a + std::sin(alpha) * (std::cos(phi) * e1 + std::sin(phi) * e2);
-    const auto px = camera.project(ray);
-    if (!px) return std::nullopt;
-    r += (*px - *centre).norm();
-  }
-  r /= kSamples;
+  // What the detector reports: the least-squares circle through the silhouette (the cone's outline).
+  const auto circle = geometry::cone_outline_circle(camera, pc / d, std::asin(kBallRadius / d));
+  if (!circle) return std::nullopt;
+  const Eigen::Vector2d centre(circle->u, circle->v);
+  const double r = circle->radius;
   BallCandidate c;
-  c.u_px = centre->x();
-  c.v_px = centre->y();
+  c.u_px = centre.x();
+  c.v_px = centre.y();
   c.radius_px = r;
   c.sigma_center_px = sigma_px;
   c.sigma_radius_px = sigma_px;
-  if (!camera.in_image(*centre, r) || r < 2.0) return std::nullopt;
+  if (!camera.in_image(centre, r) || r < 2.0) return std::nullopt;
   if (rng != nullptr && sigma_px > 0.0) {
     std::normal_distribution<double> n(0.0, sigma_px);
     c.u_px += n(*rng);

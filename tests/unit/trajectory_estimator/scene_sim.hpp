@@ -67,9 +67,9 @@ Kick make_lob(double speed_mps, double elevation_deg, const Eigen::Vector2d& lan
 /// Random lob of the envelope (8.6-9.5 m/s, 17-46 deg) landing 3-4.5 m in front of the static robot.
 Kick random_lob(std::mt19937& rng);
 
-/// Detector output for a ball centre in world seen by camera pose T_world_camera: centre = projection of the
-/// centre, radius = mean distance of the projected silhouette; Gaussian noise sigma_px on u, v and r. None if
-/// not visible.
+/// Detector output for a ball centre in world seen by camera pose T_world_camera: the least-squares circle of
+/// the projected silhouette (geometry::cone_outline_circle, as the detector reports it); Gaussian noise
+/// sigma_px on u, v and r. None if not visible.
 std::optional<BallCandidate> render(const Eigen::Vector3d& ball_world, const geometry::Pose3& T_world_camera,
                                     const geometry::PinholeCamera& camera, std::mt19937* rng,
                                     double sigma_px = kPixelSigma);

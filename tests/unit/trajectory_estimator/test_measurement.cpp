@@ -19,7 +19,7 @@ TEST(Measurement, NoiseFreeCandidatesGiveTheTrueMeasurementExactSphereBeatsPaper
   const geometry::Pose3 pose = sim::static_robot().camera_pose(0.0);
   MeasurementParams exact, paper;
   paper.distance_model = DistanceModel::kPaperSmallAngle;
-  double max_rel_exact = 0.0, max_rel_paper = 0.0, max_ang = 0.0;
+  double max_rel_exact = 0.0, max_rel_paper = 0.0, max_ang = 0.0, max_ang_paper = 0.0;
   for (double d : {2.0, 4.0, 8.0, 12.0}) {
     for (double az : {-0.45, 0.0, 0.45}) {
       for (double el : {-0.15, 0.1, 0.5}) {
@@ -38,16 +38,20 @@ TEST(Measurement, NoiseFreeCandidatesGiveTheTrueMeasurementExactSphereBeatsPaper
         max_rel_paper = std::max(max_rel_paper, std::abs(mp.measurement->z.x() / h.x() - 1.0));
         max_ang =
             std::max(max_ang, measurement_residual(me.measurement->z, h).tail<2>().cwiseAbs().maxCoeff());
+        max_ang_paper = std::max(max_ang_paper,
+                                 measurement_residual(mp.measurement->z, h).tail<2>().cwiseAbs().maxCoeff());
       }
     }
   }
   std::printf(
-      "[measurement] noise-free max relative distance error: exact sphere %.4f, paper eq. 6 %.4f; max angle "
-      "error %.2e rad\n",
-      max_rel_exact, max_rel_paper, max_ang);
-  EXPECT_LT(max_rel_exact, 0.01);
-  EXPECT_GT(max_rel_paper, 2.0 * max_rel_exact);
-  EXPECT_LT(max_ang, 1e-9);
+      "[measurement] noise-free max relative distance error: exact sphere %.2e, paper eq. 6 %.4f; max angle "
+      "error %.2e rad (paper eq. 5, the ray through the circle's centre: %.2e rad)\n",
+      max_rel_exact, max_rel_paper, max_ang, max_ang_paper);
+  // The candidate is the silhouette's circle, as the detector reports it: the exact model inverts it.
+  EXPECT_LT(max_rel_exact, 1e-4);
+  EXPECT_GT(max_rel_paper, 0.05);
+  EXPECT_LT(max_ang, 1e-5);
+  EXPECT_GT(max_ang_paper, 5e-4);
 }
 
 TEST(Measurement, CovarianceMatchesMonteCarloAndDistanceSigmaGrowsAsDSquared) {

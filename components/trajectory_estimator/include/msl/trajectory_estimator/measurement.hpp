@@ -27,10 +27,12 @@ struct MeasurementResult {
 
 /// Measurement of a candidate seen at stamp by a camera with pose T_world_camera. The centre may lie outside
 /// the image by up to the radius (a ball cut by the border); further out is MeasurementStatus::kOutsideImage.
-/// Bearing of the centre: undistorted ray rotated to world, elevation asin(d_z), azimuth atan2(d_y, d_x).
-/// Distance: alpha = mean angle between the centre ray and the rays through the 4 points (u +- r, v), (u, v
-/// +- r); dist = R / sin(alpha) (exact for a sphere's silhouette cone; the paper's eq. 6 uses the small-angle
-/// form R / delta-azimuth, available as DistanceModel::kPaperSmallAngle). R_k = G diag(sc^2, sc^2, sr^2) G^T
+/// (u, v, r) is the least-squares circle through the ball's silhouette (the detector's output), whose centre
+/// off the optical axis is not on the ray to the ball's centre (up to 2.5 mrad at 1.2-3 m). The model inverts
+/// it (geometry::cone_of_outline_circle): the cone's axis rotated to world gives the elevation asin(d_z) and
+/// azimuth atan2(d_y, d_x), its half-angle alpha the distance R / sin(alpha) (exact for a sphere; the paper's
+/// eq. 6 uses the ray through (u, v) and the small-angle form R / delta-azimuth, available as
+/// DistanceModel::kPaperSmallAngle). R_k = G diag(sc^2, sc^2, sr^2) G^T
 /// with G = dz/d(u, v, r) by central differences, plus the camera pose noise of params; sigma_dist therefore
 /// grows as d^2 sigma_r / (f R).
 /// camera_yaw_rate_radps: the camera's yaw rate at the stamp; with params.stamp_sigma_s it adds the azimuth

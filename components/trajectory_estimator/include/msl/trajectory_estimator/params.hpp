@@ -6,10 +6,10 @@
 
 namespace msl::trajectory_estimator {
 
-/// How the distance is computed from the apparent radius.
+/// How bearing and distance come from the candidate's circle.
 enum class DistanceModel {
-  kExactSphere,      ///< dist = R / sin(alpha), alpha = angular radius from the 4 edge rays (default)
-  kPaperSmallAngle,  ///< paper eq. 6: dist = R / (angh(edge right) - angh(centre)), world azimuth difference
+  kExactSphere,      ///< the cone of the silhouette circle: its axis, R / sin(half-angle) (default)
+  kPaperSmallAngle,  ///< paper eq. 5-6: the ray through the centre, R / (angh(edge right) - angh(centre))
 };
 
 /// Motion model of a flight segment.
