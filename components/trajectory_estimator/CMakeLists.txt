@@ -1,6 +1,7 @@
 # DDS-free trajectory estimator core (paper sections 3.2-3.5 + multi-target manager). The node lives in node/.
 add_library(msl_trajectory_estimator_core STATIC
   src/chi_square.cpp
+  src/drag_learning.cpp
   src/association.cpp
   src/ekf.cpp
   src/hungarian.cpp

@@ -99,6 +99,7 @@ void TeamNode::release(bool flush) {
   int present = 0;
   for (const RobotStatus& r : fusion_.robots()) present += r.present;
   d.set("robots_present", std::to_string(present));
+  d.set("drag_coefficient", te::describe(fusion_.manager().drag_learning()));
   d.set_status(present > 0 ? runtime::Level::kOk : runtime::Level::kWarn,
                present > 0 ? "fusing " + std::to_string(present) + " robots" : "no robot sends observations");
 }
@@ -124,7 +125,8 @@ std::string TeamNode::summary() const {
          std::to_string(node_.diagnostics().counter("frames_dropped_no_camera_info")) +
          " before camera_info; tracks " + std::to_string(m.tracks_created) + " created, " +
          std::to_string(m.tracks_confirmed) + " confirmed; robots lost " + std::to_string(c.robots_lost) +
-         ", rejoined " + std::to_string(c.robots_rejoined);
+         ", rejoined " + std::to_string(c.robots_rejoined) + "; " +
+         te::describe(fusion_.manager().drag_learning());
 }
 
 }  // namespace msl::team_estimator

@@ -272,7 +272,8 @@ std::string EstimatorNode::summary() const {
          std::to_string(c.tracks_rejected_static) + " static, " +
          std::to_string(c.tracks_rejected_moves_with_camera) + " moving with the camera, " +
          std::to_string(c.tracks_rejected_not_ballistic) + " not ballistic; poses rejected " +
-         std::to_string(node_.diagnostics().counter("poses_rejected"));
+         std::to_string(node_.diagnostics().counter("poses_rejected")) + "; " +
+         describe(manager_.drag_learning());
 }
 
 void EstimatorNode::update_diagnostics() {
@@ -294,6 +295,7 @@ void EstimatorNode::update_diagnostics() {
   d.set("tracks_live", std::to_string(manager_.track_count()));
   d.set("ekf_updates", std::to_string(c.ekf_updates));
   d.set("ml_fits", std::to_string(c.ml_fits));
+  d.set("drag_coefficient", describe(manager_.drag_learning()));
   d.set_status(runtime::Level::kOk, "tracking");
 }
 

@@ -56,6 +56,14 @@ void declare_estimator_core_params(params::ParameterSet& s, EstimatorParams* c, 
       .range(0, 1.5);
   s.declare("physics.drag_coefficient_max", &p.drag_coefficient_max, "upper bound of the fitted Cd")
       .range(0, 5);
+  s.declare("physics.learn_drag_coefficient", &p.learn_drag_coefficient,
+            "learn the ball's Cd from finished flights: each narrows the prior of the next");
+  s.declare("physics.drag_coefficient_flight_sigma", &p.drag_coefficient_flight_sigma,
+            "spread of one ball's Cd from flight to flight (the learned prior's floor)")
+      .range(1e-4, 1);
+  s.declare("physics.drag_learning_max_sigma", &p.drag_learning_max_sigma,
+            "a flight whose data alone tell Cd worse than this is not learned from")
+      .range(1e-4, 10);
   s.declare("physics.air_density_kgpm3", &p.air_density_kgpm3, "air density [kg/m^3]").range(0.5, 1.5);
   s.declare("physics.restitution", &p.restitution, "vertical restitution at a bounce").range(0, 1);
   s.declare("physics.bounce_tangential_retention", &p.bounce_tangential_retention,

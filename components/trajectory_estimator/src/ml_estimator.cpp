@@ -312,6 +312,7 @@ MlResult MlEstimator::fit(const std::vector<Measurement>& ms, TimeNs t_ref,
     }
   }
   if (with_cd) {
+    out.drag_prior = {ph.drag_coefficient, ph.drag_coefficient_sigma};
     problem.AddResidualBlock(CdPrior::Create(ph.drag_coefficient, std::max(1e-6, ph.drag_coefficient_sigma)),
                              nullptr, &cd);
     problem.SetParameterLowerBound(&cd, 0, ph.drag_coefficient_min);

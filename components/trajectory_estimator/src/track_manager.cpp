@@ -97,6 +97,7 @@ ManagerCounters& ManagerCounters::operator+=(const ManagerCounters& o) {
 
 TrackManager::TrackManager(const EstimatorParams& params, std::uint32_t first_id)
     : params_(params),
+      drag_learning_(params.physics),
       ml_flight_(params.ml,
                  MotionModel(params.motion_model == MotionModelType::kRolling ? MotionModelType::kDrag
                                                                               : params.motion_model,
@@ -115,7 +116,24 @@ std::size_t TrackManager::live_track_count() const {
       tracks_.begin(), tracks_.end(), [](const Track& t) { return !t.is_clutter() && !t.evicted; }));
 }
 
+void TrackManager::use_drag_prior(const DragPrior& prior) {
+  PhysicsParams ph = params_.physics;
+  ph.drag_coefficient = std::clamp(prior.mean, ph.drag_coefficient_min, ph.drag_coefficient_max);
+  ph.drag_coefficient_sigma = prior.sigma;
+  ml_flight_ = MlEstimator(params_.ml, MotionModel(ml_flight_.model().type(), ph));
+  flight_model_ = ml_flight_.model();
+}
+
+void TrackManager::learn_drag(const Track& t) {
+  if (!t.cd_prior || !t.flight_cd || t.evicted || t.is_clutter() || !t.confirmed) return;
+  const DragLearning::Outcome o = drag_learning_.add_flight(*t.flight_cd, *t.cd_prior);
+  if (o == DragLearning::Outcome::kUsed || o == DragLearning::Outcome::kReset)
+    use_drag_prior(drag_learning_.prior());
+}
+
 void TrackManager::reset() {
+  drag_learning_.reset();
+  use_drag_prior(drag_learning_.prior());
   tracks_.clear();
   next_id_ = first_id_;
   last_stamp_.reset();
@@ -390,6 +408,8 @@ void TrackManager::new_segment_from_recent(Track& t, int count, const geometry::
   t.ml_failures = 0;
   t.consecutive_high_nis = 0;
   t.recent_nis.clear();
+  t.cd_prior.reset();  // a new kick: the flight before it is not learned from
+  t.flight_cd.reset();
   t.segment_measurements.clear();
   const std::size_t n = std::min<std::size_t>(t.recent.size(), static_cast<std::size_t>(std::max(1, count)));
   for (std::size_t i = t.recent.size() - n; i < t.recent.size(); ++i)
@@ -402,6 +422,8 @@ void TrackManager::reject(Track& t, const Rejection& r, TimeNs stamp, FrameOutpu
   t.rejected = r;
   t.ekf.reset();
   t.pending.reset();
+  t.cd_prior.reset();
+  t.flight_cd.reset();
   switch (r.reason) {
     case RejectReason::kOutsideField:
       ++out->counters.tracks_rejected_outside_field;
@@ -608,6 +630,7 @@ void TrackManager::start_ekf(Track& t, TimeNs stamp, const std::string& why, Fra
   t.ekf.emplace(params_.ekf, t.model);
   t.ekf->initialize(t.ml->flight, t.ml_last_stamp, t.ml->pose_bias);
   t.phase = TrackPhase::kEkf;
+  if (t.motion == TrackMotion::kAerial && t.ml->drag_prior.sigma > 0.0) t.cd_prior = t.ml->drag_prior;
   t.consecutive_high_nis = 0;
   event(out, stamp, t, TrackEventKind::kEkf, why);
   // Measurements after the fit's last one go through the filter (and its gate).
@@ -623,6 +646,8 @@ EkfUpdateResult TrackManager::ekf_update(Track& t, const Measurement& m, FrameOu
   // Predictions use the track's model: keep its drag coefficient the filter's.
   if (t.model.type() == MotionModelType::kDrag)
     t.model = t.model.with_drag_coefficient(t.ekf->drag_coefficient());
+  if (t.cd_prior && t.motion == TrackMotion::kAerial && t.model.estimates_drag() && r.applied)
+    t.flight_cd = DragPrior{t.ekf->drag_coefficient(), t.ekf->drag_coefficient_sigma()};
   t.last_nis = r.nis;
   t.recent_nis.push_back(r.nis);
   while (t.recent_nis.size() > 10) t.recent_nis.pop_front();
@@ -741,6 +766,7 @@ std::vector<std::uint32_t> TrackManager::prune(TimeNs stamp, FrameOutput* out) {
       }
     }
     if (remove) {
+      learn_drag(t);
       ++out->counters.tracks_pruned;
       if (why != nullptr) event(out, stamp, t, TrackEventKind::kRemoved, why, age);
     } else {

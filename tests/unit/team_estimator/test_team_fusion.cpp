@@ -32,8 +32,9 @@ sim::RobotMotion side_robot() {
   return r;
 }
 
-// Cd 0.28, or drawn from the estimator's prior (0.3 +- 0.1, within the footballs' 0.15-0.5).
-sim::Kick lob(std::mt19937& rng, bool cd_from_prior) {
+// Cd 0.28, or drawn from the estimator's prior (0.3 +- 0.1, within the footballs' 0.15-0.5); or 0.28 plus a
+// deviation of this flight's own (spin, speed) of sigma flight_cd_spread.
+sim::Kick lob(std::mt19937& rng, bool cd_from_prior, double flight_cd_spread = 0.0) {
   std::uniform_real_distribution<double> speed(8.6, 9.5), el(30.0, 42.0), lx(-7.5, -6.0), ly(-0.5, 1.0);
   // One draw per statement: the order of a call's arguments is the compiler's (gcc: last first, clang:
   // first first). This is gcc's, which the figures below were measured with.
@@ -46,6 +47,8 @@ sim::Kick lob(std::mt19937& rng, bool cd_from_prior) {
     std::normal_distribution<double> cd(prior.drag_coefficient, prior.drag_coefficient_sigma);
     k.physics.drag_coefficient = std::clamp(cd(rng), 0.15, 0.5);
   }
+  if (flight_cd_spread > 0.0)
+    k.physics.drag_coefficient += std::normal_distribution<double>(0.0, flight_cd_spread)(rng);
   return k;
 }
 
@@ -85,6 +88,13 @@ struct RunOptions {
   // The match ball's Cd measured beforehand, to this sigma: the estimator's prior has it, its mean one sigma
   // above the lobs' true Cd (0: the shipped prior of footballs in general, 0.3 +- 0.1).
   double calibrated_cd_sigma = 0.0;
+  // The lobs are the kicks of one match: one fusion sees them all, 1.5 s of frames without a ball between
+  // them, and learns the ball's Cd from each finished flight (PhysicsParams::learn_drag_coefficient).
+  bool one_match = false;
+  double flight_cd_spread = 0.0;  ///< each lob's Cd deviates from 0.28 by this sigma (spin, speed)
+  // From lob `new_ball_after` on, another ball: its Cd is 0.28 + new_ball_cd_change.
+  int new_ball_after = -1;
+  double new_ball_cd_change = 0.0;
 };
 
 struct PoseError {
@@ -101,11 +111,13 @@ struct PoseError {
 // The ball's track of each frame: the one nearest the true ball (within 1 m); the last frame's error (and
 // NEES in errors).
 double landing_error(const std::vector<te::FrameOutput>& frames, const sim::Kick& kick, bool* found,
-                     std::set<std::uint32_t>* ids = nullptr, TimeNs ids_after = 0, Errors* errors = nullptr) {
+                     std::set<std::uint32_t>* ids = nullptr, TimeNs ids_after = 0, Errors* errors = nullptr,
+                     TimeNs offset = 0) {
   double e = 0.0;
   *found = false;
   for (const te::FrameOutput& f : frames) {
-    const Eigen::Vector3d ball = kick.at(to_seconds(f.stamp) - 1.0).head<3>();  // stamp_of: 1 s + scene time
+    const double scene_t = to_seconds(f.stamp - offset) - 1.0;  // stamp_of: 1 s + scene time
+    const Eigen::Vector3d ball = kick.at(scene_t).head<3>();
     double nearest = 1.0;
     std::optional<std::uint32_t> id;
     for (const te::TrackOutput& t : f.tracks) {
@@ -120,7 +132,7 @@ double landing_error(const std::vector<te::FrameOutput>& frames, const sim::Kick
       id = t.id;
       if (errors) errors->track_measurements = t.total_measurements;
       if (errors) {
-        const te::Vector6d dx = t.estimate.state - kick.at(to_seconds(f.stamp) - 1.0);
+        const te::Vector6d dx = t.estimate.state - kick.at(scene_t);
         errors->nees_state = dx.dot(t.estimate.covariance.ldlt().solve(dx));
         errors->nees_landing = de.dot(t.impact->covariance.ldlt().solve(de));
       }
@@ -131,9 +143,13 @@ double landing_error(const std::vector<te::FrameOutput>& frames, const sim::Kick
 }
 
 // One flight: keeper frames at the scene's stamps, the side robot's 11 ms later (cameras are not in step),
-// each delivered 20 ms after its stamp; the team output is read after each keeper frame's turn.
+// each delivered 20 ms after its stamp; the team output is read after each keeper frame's turn. In a match
+// (one fusion for every lob), the stamps are `offset` later, and `offset` moves past the frames without a
+// ball that follow the flight.
 Errors run(const sim::Kick& kick, const RunOptions& o, std::mt19937* rng,
-           const sim::RobotMotion& keeper = sim::static_robot()) {
+           const sim::RobotMotion& keeper = sim::static_robot(), TeamFusion* match = nullptr,
+           TimeNs* offset = nullptr) {
+  const TimeNs t_off = offset ? *offset : 0;
   const bool team = o.team;
   const double side_silent_after_s = o.side_silent_after_s;
   const auto camera = sim::default_camera();
@@ -144,7 +160,10 @@ Errors run(const sim::Kick& kick, const RunOptions& o, std::mt19937* rng,
     params.estimator.physics.drag_coefficient = kick.physics.drag_coefficient + o.calibrated_cd_sigma;
     params.estimator.physics.drag_coefficient_sigma = o.calibrated_cd_sigma;
   }
-  TeamFusion fusion(params);
+  std::optional<TeamFusion> own;
+  if (!match) own.emplace(params);
+  TeamFusion& fusion = match ? *match : *own;
+  const std::uint64_t absorbed_before = fusion.manager().counters().tracks_absorbed;
   Errors out;
   PoseError pose_error[2];
   std::uniform_real_distribution<double> direction(-M_PI, M_PI);
@@ -186,7 +205,7 @@ Errors run(const sim::Kick& kick, const RunOptions& o, std::mt19937* rng,
       if ((robot == 1 && ts > side_silent_after_s) || ts > t_land) continue;
       TeamFrame f;
       f.robot = robot == 0 ? "/keeper" : "/robot2";
-      f.stamp = sim::stamp_of(ts) + (robot == 1 ? from_seconds(o.side_clock_error_s) : 0);
+      f.stamp = t_off + sim::stamp_of(ts) + (robot == 1 ? from_seconds(o.side_clock_error_s) : 0);
       const geometry::Pose3 truth = (robot == 0 ? keeper : side).camera_pose(ts);
       f.T_world_camera = pose_error[robot].apply(truth);
       if (o.model_pose_error) f.pose_covariance = pose_covariance;
@@ -201,10 +220,10 @@ Errors run(const sim::Kick& kick, const RunOptions& o, std::mt19937* rng,
       fusion.add(f, f.stamp + 20'000'000);  // 20 ms over the wifi
     }
     const auto frames =
-        fusion.process(sim::stamp_of(t) + 20'000'000 + from_seconds(params.latency_s) + 11'000'000);
+        fusion.process(t_off + sim::stamp_of(t) + 20'000'000 + from_seconds(params.latency_s) + 11'000'000);
     bool found = false;
     const double e = landing_error(frames, kick, &found, &out.ids_after_silence,
-                                   sim::stamp_of(std::min(side_silent_after_s, 100.0)), &out);
+                                   t_off + sim::stamp_of(std::min(side_silent_after_s, 100.0)), &out, t_off);
     if (found) latest = e;
     if (t > kick.t0_s) {
       ++keeper_frames;
@@ -215,11 +234,29 @@ Errors run(const sim::Kick& kick, const RunOptions& o, std::mt19937* rng,
   }
   bool found = false;
   const double e = landing_error(fusion.process(0, true), kick, &found, &out.ids_after_silence,
-                                 sim::stamp_of(std::min(side_silent_after_s, 100.0)), &out);
+                                 t_off + sim::stamp_of(std::min(side_silent_after_s, 100.0)), &out, t_off);
   if (found) latest = e;
   out.last = latest;
   out.bound_last = bound();
-  out.absorbed = fusion.manager().counters().tracks_absorbed;
+  out.absorbed = fusion.manager().counters().tracks_absorbed - absorbed_before;
+  if (offset) {
+    // The ball rolls out of view: frames without it, until the flight's track is lost and forgotten.
+    for (int k = 1; k <= 45; ++k) {
+      const double t = t_land + k / sim::kFps;
+      for (int robot = 0; robot < (team ? 2 : 1); ++robot) {
+        TeamFrame f;
+        f.robot = robot == 0 ? "/keeper" : "/robot2";
+        f.stamp = t_off + sim::stamp_of(t + (robot == 0 ? 0.0 : 0.011));
+        f.T_world_camera = pose_error[robot].apply((robot == 0 ? keeper : side).camera_pose(t));
+        if (o.model_pose_error) f.pose_covariance = pose_covariance;
+        f.camera = camera;
+        fusion.add(f, f.stamp + 20'000'000);
+      }
+      fusion.process(t_off + sim::stamp_of(t) + 20'000'000 + from_seconds(params.latency_s) + 11'000'000);
+    }
+    fusion.process(0, true);
+    *offset = t_off + from_seconds(t_land + 2.0);
+  }
   EXPECT_EQ(fusion.counters().frames_late, 0u);
   return out;
 }
@@ -230,8 +267,12 @@ struct Summary {
   double nees_state = 0.0, nees_landing = 0.0;  ///< means over the runs, at the last frame
   int nees_runs = 0;
   double bound5 = 0.0, bound10 = 0.0, bound_last = 0.0;  ///< RMS of the landing bound over the runs
-  int complete5 = 0;  ///< runs whose track held every view of the ball at 5 frames
-  int absorbed = 0;   ///< runs where the ball's track took a track the other robot's view had started
+  int complete5 = 0;        ///< runs whose track held every view of the ball at 5 frames
+  int absorbed = 0;         ///< runs where the ball's track took a track the other robot's view had started
+  int flights_learned = 0;  ///< one match: flights the ball's Cd was learned from, set aside, and the Cd
+  int flights_set_aside = 0;
+  int learning_restarts = 0;
+  double learned_cd = 0.0;
 };
 
 // Runs lobs drawn from seed 16 (TEAM_SEED=N draws others, for the spread of the figures), or the same lob
@@ -244,9 +285,19 @@ Summary monte_carlo(const RunOptions& options, int runs, const char* label,
   Summary s;
   double s5 = 0.0, s10 = 0.0, sl = 0.0, b5 = 0.0, b10 = 0.0, bl = 0.0;
   int nl = 0, nb5 = 0, nb10 = 0, nbl = 0;
+  std::optional<TeamFusion> match;
+  TimeNs offset = 0;
+  if (options.one_match) {
+    TeamParams params = two_robots();
+    params.latency_s = 0.05;
+    match.emplace(params);
+  }
   for (int i = 0; i < runs; ++i) {
-    const sim::Kick kick = fixed_kick ? *fixed_kick : lob(rng, options.cd_from_prior);
-    const Errors e = run(kick, options, &rng, keeper);
+    sim::Kick kick = fixed_kick ? *fixed_kick : lob(rng, options.cd_from_prior, options.flight_cd_spread);
+    if (options.new_ball_after >= 0 && i >= options.new_ball_after)
+      kick.physics.drag_coefficient += options.new_ball_cd_change;
+    const Errors e =
+        match ? run(kick, options, &rng, keeper, &*match, &offset) : run(kick, options, &rng, keeper);
     if (e.bound5) ++nb5, b5 += *e.bound5 * *e.bound5;
     if (e.bound10) ++nb10, b10 += *e.bound10 * *e.bound10;
     if (e.bound_last) ++nbl, bl += *e.bound_last * *e.bound_last;
@@ -278,6 +329,20 @@ Summary monte_carlo(const RunOptions& options, int runs, const char* label,
       "bound %.3f / %.3f / %.3f m; mean NEES at the last frame: state %.2f (6), landing %.2f (2)\n",
       label, s.runs, s.rms5, s.tracked5, s.rms10, s.tracked10, s.rms_last, s.bound5, s.bound10, s.bound_last,
       s.nees_state, s.nees_landing);
+  if (match) {
+    const auto& l = match->manager().drag_learning();
+    std::printf(
+        "[%s] Cd learned from %llu flights (%llu uninformative, %llu set aside, %llu restarts): %.4f +- "
+        "%.4f\n",
+        label, (unsigned long long)l.counters().flights_used,
+        (unsigned long long)l.counters().flights_uninformative,
+        (unsigned long long)l.counters().flights_inconsistent, (unsigned long long)l.counters().resets,
+        l.prior().mean, l.prior().sigma);
+    s.flights_learned = static_cast<int>(l.counters().flights_used);
+    s.flights_set_aside = static_cast<int>(l.counters().flights_inconsistent);
+    s.learning_restarts = static_cast<int>(l.counters().resets);
+    s.learned_cd = l.prior().mean;
+  }
   return s;
 }
 
@@ -296,7 +361,9 @@ RunOptions alone() {
 // takes them once it is fitted, so that by 5 frames it holds every view of the ball.
 // Measured (seed 16, 100 lobs): RMS after 5 frames 0.145 m, after 10 0.064 m, last frame 0.004 m, bound
 // 0.131 / 0.044 / 0.004 m; the keeper alone (20 lobs) 3.443 m (2 tracked) / 0.548 m / 0.024 m, bound 3.012 /
-// 0.674 / 0.027 m. Issue 16 asks for 0.15 / 0.05 / 0.02 m: at 10 frames the lobs' Cd is what is left (the
+// 0.674 / 0.027 m. Each lob has a fresh estimator, which learned no flight before (a match's estimator learns
+// the ball: TheMatchBallsCdIsLearnedAndTheTenFrameLimitHolds, 0.049 m at 10 frames).
+// Issue 16 asks for 0.15 / 0.05 / 0.02 m: at 10 frames the lobs' Cd is what is left (the
 // estimator's own landing sigma there is about 0.09 m, with Cd +- 0.09). Over 800 lobs (TEAM_SEED=1..8):
 // 0.142 / 0.062 / 0.004 m, bound 0.133 / 0.045 / 0.004 m; of those 8 seeds' 100 lobs, one is above 0.15 m at
 // 5 frames (0.151).
@@ -410,6 +477,83 @@ TEST(TeamFusion, PoseErrorsKeepTheFusedTrackConsistent) {
   EXPECT_LE(modelled.rms10, 1.5 * modelled.bound10);
   EXPECT_LE(modelled.rms_last, 1.5 * modelled.bound_last);
   EXPECT_LT(modelled.rms_last, unmodelled.rms_last);
+}
+
+// GIVEN the lobs of one match, one ball: Cd 0.28, each flight's own 0.02 off it (spin, speed), seen by both
+// robots, with the shipped defaults
+// WHEN the fusion learns the ball's Cd from each finished flight (from the prior of footballs in general, 0.3
+// +- 0.1, to the ball's Cd +- the flight-to-flight spread, drag_coefficient_flight_sigma 0.02)
+// THEN issue 16's limits hold over the whole match, its first flights included, the 10-frame one at the
+// bound given that spread (the flights' own Cd stays unknown to 0.02).
+// Measured (seed 16, 100 lobs): 0.121 / 0.0495 / 0.004 m after 5 / 10 frames / last, bound (Cd known)
+// 0.133 / 0.045 / 0.004 m; driving keeper 0.126 / 0.0478 / 0.004 m. Over 500 lobs (TEAM_SEED=16, 1-4): 10
+// frames 0.049 m still (sets of 100: 0.0475-0.0511), 0.050 m driving (0.0478-0.0535); the shipped defaults
+// without learning give 0.062 m (TwoRobotsBeatOneEarlyInTheFlight, a fresh estimator per lob). With no
+// flight-to-flight spread (seeds 1-8): 0.046 m. With 5 cm / 0.5 deg pose errors (40 lobs) the mean NEES of
+// the state is 4.6-6.1 over those seeds (band 4.97-7.12 for 40): a little conservative, never over-confident;
+// half the flights tell Cd worse than drag_learning_max_sigma and teach nothing.
+TEST(TeamFusion, TheMatchBallsCdIsLearnedAndTheTenFrameLimitHolds) {
+  RunOptions o;
+  o.one_match = true;
+  o.flight_cd_spread = 0.02;  // as the shipped drag_coefficient_flight_sigma assumes
+  const Summary s = monte_carlo(o, 100, "one match");
+  EXPECT_EQ(s.tracked5, s.runs);
+  EXPECT_EQ(s.tracked10, s.runs);
+  EXPECT_LE(s.rms5, 0.15);
+  EXPECT_LE(s.rms10, 0.05);
+  EXPECT_LE(s.rms_last, 0.02);
+  EXPECT_LE(s.rms5, 1.5 * s.bound5);
+  EXPECT_LE(s.rms10, 1.5 * s.bound10);
+  EXPECT_LE(s.rms_last, 1.5 * s.bound_last);
+  EXPECT_GE(s.flights_learned, s.runs - 10);
+  EXPECT_NEAR(s.learned_cd, 0.28, 0.02);
+  // The keeper driving meanwhile.
+  const Summary driving = monte_carlo(o, 100, "one match, driving keeper", sim::moving_robot());
+  EXPECT_EQ(driving.tracked10, driving.runs);
+  EXPECT_LE(driving.rms5, 0.15);
+  EXPECT_LE(driving.rms10, 0.05);
+  EXPECT_LE(driving.rms_last, 0.02);
+  EXPECT_LE(driving.rms10, 1.5 * driving.bound10);
+  EXPECT_NEAR(driving.learned_cd, 0.28, 0.02);
+  // Each robot's world pose off by 5 cm / 0.5 deg, a new error each flight: the flights' Cd still agree
+  // (none set aside), and the track is not over-confident.
+  o.position_error_m = 0.05;
+  o.heading_error_rad = 0.5 * M_PI / 180.0;
+  const Summary posed = monte_carlo(o, 40, "one match, pose errors");
+  const auto [lo6, hi6] = nees_band(6, posed.nees_runs);
+  const auto [lo2, hi2] = nees_band(2, posed.nees_runs);
+  EXPECT_EQ(posed.nees_runs, posed.runs);
+  EXPECT_GE(posed.nees_state, 0.9 * lo6);
+  EXPECT_LE(posed.nees_state, hi6);
+  EXPECT_GE(posed.nees_landing, 0.9 * lo2);
+  EXPECT_LE(posed.nees_landing, hi2);
+  EXPECT_LE(posed.rms5, 1.5 * posed.bound5);
+  EXPECT_LE(posed.rms10, 1.5 * posed.bound10);
+  EXPECT_LE(posed.rms_last, 1.5 * posed.bound_last);
+  EXPECT_NEAR(posed.learned_cd, 0.28, 0.02);
+  EXPECT_EQ(posed.flights_set_aside, 0);
+}
+
+// GIVEN a match whose ball is changed after 20 lobs for one of Cd 0.40 (0.28 before; 0.12 is 5.5 sigma of
+// the learned prior)
+// THEN the new ball's first flight is set aside, the second starts learning over, and from the third on the
+// flights are as before; the first two keep their last-frame accuracy (late in a flight the data outweigh a
+// wrong prior), only their early predictions suffer. Measured: 10-frame errors of lobs 20 and 21 0.154 and
+// 0.133 m (the 20 before: 0.002-0.061 m), last frame 0.006 and 0.002 m; over the 30 lobs 0.139 / 0.058 /
+// 0.005 m; Cd learned 0.415 +- 0.022.
+TEST(TeamFusion, AnotherBallIsLearnedAfterTwoFlights) {
+  RunOptions o;
+  o.one_match = true;
+  o.flight_cd_spread = 0.02;
+  o.new_ball_after = 20;
+  o.new_ball_cd_change = 0.12;
+  const Summary s = monte_carlo(o, 30, "ball changed after 20 lobs");
+  EXPECT_EQ(s.tracked10, s.runs);
+  EXPECT_EQ(s.learning_restarts, 1);
+  EXPECT_EQ(s.flights_set_aside, 1);
+  EXPECT_NEAR(s.learned_cd, 0.40, 0.03);
+  EXPECT_LE(s.rms_last, 0.02);
+  EXPECT_LE(s.rms10, 0.07);  // what a fresh estimator per lob gives (TwoRobotsBeatOneEarlyInTheFlight)
 }
 
 // GIVEN the side robot's clock off by 0, 2 and 5 ms (not configured)

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Cholesky>
 
+#include "msl/trajectory_estimator/drag_learning.hpp"
 #include "msl/trajectory_estimator/ekf.hpp"
 #include "msl/trajectory_estimator/measurement.hpp"
 #include "msl/trajectory_estimator/ml_estimator.hpp"
@@ -205,6 +206,111 @@ TEST(Drag, EkfCarriesCdFromTheFitAndNarrowsIt) {
   EXPECT_LT(std::sqrt(err_ekf), 0.6 * std::sqrt(err_fit));
   EXPECT_LT(nees, 1.6);
   EXPECT_GT(nees, 0.5);
+}
+
+}  // namespace
+}  // namespace msl::trajectory_estimator
+
+// The match ball's Cd learned from finished flights (drag_learning.hpp): each flight reported as its
+// posterior with the prior its fit used.
+namespace msl::trajectory_estimator {
+namespace {
+
+// A flight whose data alone say Cd = data_cd +- data_sigma, fitted from `prior`: its posterior.
+DragPrior posterior_of(const DragPrior& prior, double data_cd, double data_sigma) {
+  const double ip = 1.0 / (prior.sigma * prior.sigma), id = 1.0 / (data_sigma * data_sigma);
+  return {(prior.mean * ip + data_cd * id) / (ip + id), std::sqrt(1.0 / (ip + id))};
+}
+
+TEST(DragLearning, EachFlightNarrowsThePriorDownToTheFlightToFlightSpread) {
+  const PhysicsParams physics;  // prior 0.3 +- 0.1, flight-to-flight 0.02
+  DragLearning learning(physics);
+  EXPECT_DOUBLE_EQ(learning.prior().mean, 0.3);
+  EXPECT_DOUBLE_EQ(learning.prior().sigma, 0.1);
+  // GIVEN flights of a ball of Cd 0.25, each telling it to 0.02
+  const DragPrior first = learning.prior();
+  EXPECT_EQ(learning.add_flight(posterior_of(first, 0.25, 0.02), first), DragLearning::Outcome::kUsed);
+  // THEN the data of the first flight count once, not its prior again: 0.3 + (0.25 - 0.3) * g,
+  // g = (0.1^2 - 0.02^2) / (0.1^2 - 0.02^2 + 0.02^2 + 0.02^2)
+  const double g = (0.01 - 0.0004) / (0.01 + 0.0004);
+  EXPECT_NEAR(learning.prior().mean, 0.3 - 0.05 * g, 1e-9);
+  for (int i = 0; i < 20; ++i) {
+    const DragPrior p = learning.prior();
+    learning.add_flight(posterior_of(p, 0.25, 0.02), p);
+  }
+  EXPECT_NEAR(learning.prior().mean, 0.25, 0.003);
+  // ... and the prior never gets tighter than one ball's spread from flight to flight
+  EXPECT_GT(learning.prior().sigma, 0.02);
+  EXPECT_LT(learning.prior().sigma, 0.022);
+  EXPECT_EQ(learning.counters().flights_used, 21u);
+}
+
+TEST(DragLearning, AFlightThatDoesNotObserveCdTeachesNothing) {
+  const PhysicsParams physics;
+  DragLearning learning(physics);
+  const DragPrior prior = learning.prior();
+  // Its data say 0.5 +- 0.2 (a short flight): worse than drag_learning_max_sigma (0.05)
+  EXPECT_EQ(learning.add_flight(posterior_of(prior, 0.5, 0.2), prior), DragLearning::Outcome::kUninformative);
+  // Its posterior is the prior widened by the filter's random walk: no information at all
+  EXPECT_EQ(learning.add_flight({0.3, 0.11}, prior), DragLearning::Outcome::kUninformative);
+  EXPECT_EQ(learning.add_flight({NAN, 0.02}, prior), DragLearning::Outcome::kUninformative);
+  EXPECT_DOUBLE_EQ(learning.prior().mean, 0.3);
+  EXPECT_DOUBLE_EQ(learning.prior().sigma, 0.1);
+  EXPECT_EQ(learning.counters().flights_uninformative, 3u);
+}
+
+TEST(DragLearning, OneOutlierIsSetAsideTwoInARowAreAnotherBall) {
+  const PhysicsParams physics;
+  DragLearning learning(physics);
+  for (int i = 0; i < 10; ++i) {
+    const DragPrior p = learning.prior();
+    learning.add_flight(posterior_of(p, 0.25, 0.02), p);
+  }
+  const DragPrior learned = learning.prior();
+  // GIVEN one flight far off (a deflected ball the tracker took for one flight): set aside
+  DragPrior p = learning.prior();
+  EXPECT_EQ(learning.add_flight(posterior_of(p, 0.45, 0.02), p), DragLearning::Outcome::kInconsistent);
+  EXPECT_DOUBLE_EQ(learning.prior().mean, learned.mean);
+  // ... a good one clears it
+  p = learning.prior();
+  EXPECT_EQ(learning.add_flight(posterior_of(p, 0.25, 0.02), p), DragLearning::Outcome::kUsed);
+  // GIVEN then two in a row at 0.45: another ball, learned from the configured prior on
+  p = learning.prior();
+  EXPECT_EQ(learning.add_flight(posterior_of(p, 0.45, 0.02), p), DragLearning::Outcome::kInconsistent);
+  p = learning.prior();
+  EXPECT_EQ(learning.add_flight(posterior_of(p, 0.45, 0.02), p), DragLearning::Outcome::kReset);
+  EXPECT_GT(learning.prior().mean, 0.40);
+  EXPECT_EQ(learning.counters().resets, 1u);
+  EXPECT_EQ(learning.counters().flights_inconsistent, 2u);
+}
+
+TEST(DragLearning, OffWhenCdIsNotEstimatedOrLearningIsOff) {
+  PhysicsParams physics;
+  physics.learn_drag_coefficient = false;
+  DragLearning off(physics);
+  EXPECT_EQ(off.add_flight({0.25, 0.015}, off.prior()), DragLearning::Outcome::kDisabled);
+  EXPECT_DOUBLE_EQ(off.prior().sigma, 0.1);
+  physics.learn_drag_coefficient = true;
+  physics.estimate_drag_coefficient = false;
+  DragLearning fixed(physics);
+  EXPECT_EQ(fixed.add_flight({0.25, 0.015}, fixed.prior()), DragLearning::Outcome::kDisabled);
+}
+
+}  // namespace
+}  // namespace msl::trajectory_estimator
+
+namespace msl::trajectory_estimator {
+namespace {
+
+TEST(DragLearning, DescribesWhatItKnowsForDiagnostics) {
+  PhysicsParams physics;
+  DragLearning learning(physics);
+  EXPECT_EQ(describe(learning), "Cd prior 0.300 +- 0.100 (no flight learned yet)");
+  learning.add_flight(posterior_of(learning.prior(), 0.25, 0.02), {0.3, 0.1});
+  EXPECT_EQ(describe(learning),
+            "Cd 0.254 +- 0.034 learned from 1 flight (0 uninformative, 0 set aside, 0 restarts)");
+  physics.learn_drag_coefficient = false;
+  EXPECT_EQ(describe(DragLearning(physics)), "Cd prior 0.300 +- 0.100 (learning off)");
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "msl/trajectory_estimator/drag_learning.hpp"
 #include "msl/trajectory_estimator/motion_model.hpp"
 #include "msl/trajectory_estimator/params.hpp"
 #include "msl/trajectory_estimator/pose_bias.hpp"
@@ -40,6 +41,7 @@ struct MlResult {
   double normalized_cost = 0.0;  ///< chi2 / dof (about 1 for a consistent fit)
   int measurements = 0;          ///< N
   int iterations = 0;            ///< Ceres iterations
+  DragPrior drag_prior;          ///< the Cd prior of the fit (sigma 0 when Cd is not estimated)
   MlVerdict verdict;
 };
 

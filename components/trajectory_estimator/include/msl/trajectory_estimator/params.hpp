@@ -61,8 +61,13 @@ struct PhysicsParams {
   double drag_coefficient_sigma = 0.1;    ///< 1-sigma of the Cd prior (footballs: 0.15-0.5) [-]
   double drag_coefficient_min = 0.0;      ///< bounds of the fitted Cd [-]
   double drag_coefficient_max = 1.2;
-  double air_density_kgpm3 = 1.2;            ///< air density [kg/m^3]
-  double restitution = 0.65;                 ///< vertical coefficient of restitution at a floor bounce
+  /// Learn the match ball's Cd from the flights tracked: each finished flight narrows the prior of the next
+  /// (drag_learning.hpp); two flights in a row far off start over (another ball)
+  bool learn_drag_coefficient = true;
+  double drag_coefficient_flight_sigma = 0.02;  ///< one ball's Cd from flight to flight (spin, speed) [-]
+  double drag_learning_max_sigma = 0.05;  ///< a flight whose data tell Cd worse than this teaches nothing [-]
+  double air_density_kgpm3 = 1.2;         ///< air density [kg/m^3]
+  double restitution = 0.65;              ///< vertical coefficient of restitution at a floor bounce
   double bounce_tangential_retention = 0.8;  ///< fraction of horizontal velocity kept at a bounce
   double rolling_deceleration_mps2 = 0.6;    ///< rolling-model deceleration [m/s^2]
   double rolling_max_vz_mps = 1.0;  ///< after a bounce below this vertical speed the ball rolls [m/s]

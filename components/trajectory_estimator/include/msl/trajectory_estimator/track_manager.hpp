@@ -154,6 +154,8 @@ class TrackManager {
   std::size_t track_count() const { return tracks_.size(); }
   /// Tracks that count against max_tracks (not rejected).
   std::size_t live_track_count() const;
+  /// The ball's Cd as learned from the flights so far (the prior of the next flight's fit).
+  const DragLearning& drag_learning() const { return drag_learning_; }
   void reset();
 
  private:
@@ -181,6 +183,8 @@ class TrackManager {
     bool confirmed = false;
     bool evicted = false;
     std::deque<double> recent_nis;
+    std::optional<DragPrior> cd_prior;   // the Cd prior of the flight's fit
+    std::optional<DragPrior> flight_cd;  // the filter's Cd, at its last update in the air
     bool is_clutter() const { return static_cast<bool>(rejected); }
   };
 
@@ -217,8 +221,12 @@ class TrackManager {
   StateEstimate track_estimate(const Track& t, TimeNs stamp) const;
   void event(FrameOutput* out, TimeNs stamp, const Track& t, TrackEventKind kind, std::string detail = {},
              double value = 0.0, double limit = 0.0) const;
+  /// A finished track's flight teaches the learned Cd; the flight fits take the new prior.
+  void learn_drag(const Track& t);
+  void use_drag_prior(const DragPrior& prior);
 
   EstimatorParams params_;
+  DragLearning drag_learning_;
   MlEstimator ml_flight_;
   MlEstimator ml_rolling_;
   MotionModel flight_model_;
