@@ -1,6 +1,6 @@
 # msl_team_estimator parameters (components/team_estimator/node/team_node.hpp, TeamNodeParams). Every value
 # equals the in-code default. The estimation keys (measurement, physics, motion_model, ml, ekf, tracker) are
-# those of config/trajectory_estimator.yaml, with the same defaults but the one below; set them here to differ
+# those of config/trajectory_estimator.yaml, with the same defaults but the two below; set them here to differ
 # from the robots'.
 # Runs in namespace "": the robots' topics are named with their namespaces.
 
@@ -14,3 +14,7 @@ marker_points: 30           # points per predicted-trajectory line strip
 ml:
   ekf_handoff_measurements: 20  # the EKF takes over after this many (two robots: 10 frames); the ML fit
                                 # estimates each robot's pose error, the filter only considers it
+
+physics:
+  learn_drag_coefficient: true  # a team's bearings measure range, so its Cd of a flight is unbiased: each
+                                # finished flight narrows the prior of the next (one ball per match)

@@ -24,8 +24,9 @@ physics:
   drag_coefficient_sigma: 0.1    # 1-sigma of the Cd prior (what a flight that does not observe Cd falls back to)
   drag_coefficient_min: 0.0      # bounds of the fitted Cd
   drag_coefficient_max: 1.2
-  learn_drag_coefficient: true   # each finished flight's Cd narrows the prior of the next (one ball per match);
-                                 # two flights in a row far off start over (another ball)
+  learn_drag_coefficient: false  # each finished flight's Cd narrows the prior of the next (one ball per match);
+                                 # two flights in a row far off start over (another ball). Off for one camera,
+                                 # whose per-flight Cd is biased by its range from the radius; on for a team
   drag_coefficient_flight_sigma: 0.02  # one ball's Cd from flight to flight (spin, speed): the learned prior's floor
   drag_learning_max_sigma: 0.05  # a flight whose data alone tell Cd worse than this is not learned from
   air_density_kgpm3: 1.2         # [kg/m^3]

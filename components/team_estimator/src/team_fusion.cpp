@@ -9,6 +9,7 @@ namespace te = trajectory_estimator;
 te::EstimatorParams team_estimator_params() {
   te::EstimatorParams p;
   p.ml.ekf_handoff_measurements = 20;
+  p.physics.learn_drag_coefficient = true;
   return p;
 }
 

@@ -11,6 +11,9 @@ if(TARGET msl-eval AND TARGET msl_scene_export)
   # A team dataset: msl_scene_export --team, msl-eval and msl_landing_crlb on it.
   add_test(NAME integration.eval_team_dataset COMMAND ${eval_here}/team.sh ${eval_bin} ${CMAKE_SOURCE_DIR})
   set_tests_properties(integration.eval_team_dataset PROPERTIES TIMEOUT 300)
+  # A match of six lobs seen by two robots: the team learns the ball's Cd from flight to flight.
+  add_test(NAME integration.eval_team_match COMMAND ${eval_here}/team_match.sh ${eval_bin} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(integration.eval_team_match PROPERTIES TIMEOUT 300)
   # Bad dataset folders (missing, empty, NaN, out of order, truncated, a corrupt image) named by msl-eval.
   if(TARGET msl-launch)
     add_test(NAME integration.eval_bad_datasets COMMAND ${eval_here}/bad_datasets.sh ${eval_bin} ${CMAKE_SOURCE_DIR})

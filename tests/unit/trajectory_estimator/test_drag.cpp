@@ -216,6 +216,13 @@ TEST(Drag, EkfCarriesCdFromTheFitAndNarrowsIt) {
 namespace msl::trajectory_estimator {
 namespace {
 
+// The shipped physics with learning on (as a team estimator has it; off for one robot).
+PhysicsParams learning_on() {
+  PhysicsParams p;
+  p.learn_drag_coefficient = true;
+  return p;
+}
+
 // A flight whose data alone say Cd = data_cd +- data_sigma, fitted from `prior`: its posterior.
 DragPrior posterior_of(const DragPrior& prior, double data_cd, double data_sigma) {
   const double ip = 1.0 / (prior.sigma * prior.sigma), id = 1.0 / (data_sigma * data_sigma);
@@ -223,7 +230,7 @@ DragPrior posterior_of(const DragPrior& prior, double data_cd, double data_sigma
 }
 
 TEST(DragLearning, EachFlightNarrowsThePriorDownToTheFlightToFlightSpread) {
-  const PhysicsParams physics;  // prior 0.3 +- 0.1, flight-to-flight 0.02
+  const PhysicsParams physics = learning_on();  // prior 0.3 +- 0.1, flight-to-flight 0.02
   DragLearning learning(physics);
   EXPECT_DOUBLE_EQ(learning.prior().mean, 0.3);
   EXPECT_DOUBLE_EQ(learning.prior().sigma, 0.1);
@@ -246,7 +253,7 @@ TEST(DragLearning, EachFlightNarrowsThePriorDownToTheFlightToFlightSpread) {
 }
 
 TEST(DragLearning, AFlightThatDoesNotObserveCdTeachesNothing) {
-  const PhysicsParams physics;
+  const PhysicsParams physics = learning_on();
   DragLearning learning(physics);
   const DragPrior prior = learning.prior();
   // Its data say 0.5 +- 0.2 (a short flight): worse than drag_learning_max_sigma (0.05)
@@ -260,7 +267,7 @@ TEST(DragLearning, AFlightThatDoesNotObserveCdTeachesNothing) {
 }
 
 TEST(DragLearning, OneOutlierIsSetAsideTwoInARowAreAnotherBall) {
-  const PhysicsParams physics;
+  const PhysicsParams physics = learning_on();
   DragLearning learning(physics);
   for (int i = 0; i < 10; ++i) {
     const DragPrior p = learning.prior();
@@ -286,7 +293,7 @@ TEST(DragLearning, OneOutlierIsSetAsideTwoInARowAreAnotherBall) {
 
 TEST(DragLearning, OffWhenCdIsNotEstimatedOrLearningIsOff) {
   PhysicsParams physics;
-  physics.learn_drag_coefficient = false;
+  EXPECT_FALSE(physics.learn_drag_coefficient);  // one robot's default
   DragLearning off(physics);
   EXPECT_EQ(off.add_flight({0.25, 0.015}, off.prior()), DragLearning::Outcome::kDisabled);
   EXPECT_DOUBLE_EQ(off.prior().sigma, 0.1);
@@ -303,7 +310,7 @@ namespace msl::trajectory_estimator {
 namespace {
 
 TEST(DragLearning, DescribesWhatItKnowsForDiagnostics) {
-  PhysicsParams physics;
+  PhysicsParams physics = learning_on();
   DragLearning learning(physics);
   EXPECT_EQ(describe(learning), "Cd prior 0.300 +- 0.100 (no flight learned yet)");
   learning.add_flight(posterior_of(learning.prior(), 0.25, 0.02), {0.3, 0.1});

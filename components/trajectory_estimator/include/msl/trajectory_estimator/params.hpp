@@ -62,8 +62,11 @@ struct PhysicsParams {
   double drag_coefficient_min = 0.0;      ///< bounds of the fitted Cd [-]
   double drag_coefficient_max = 1.2;
   /// Learn the match ball's Cd from the flights tracked: each finished flight narrows the prior of the next
-  /// (drag_learning.hpp); two flights in a row far off start over (another ball)
-  bool learn_drag_coefficient = true;
+  /// (drag_learning.hpp); two flights in a row far off start over (another ball). Off for one robot: one
+  /// camera's Cd of a flight absorbs what its range from the radius gets wrong (0.22 for a true 0.25 on the
+  /// keeper's lobs), and a prior narrowed to that misleads every later flight. On for a team
+  /// (team_estimator_params), whose bearings measure range and whose Cd is unbiased.
+  bool learn_drag_coefficient = false;
   double drag_coefficient_flight_sigma = 0.02;  ///< one ball's Cd from flight to flight (spin, speed) [-]
   double drag_learning_max_sigma = 0.05;  ///< a flight whose data tell Cd worse than this teaches nothing [-]
   double air_density_kgpm3 = 1.2;         ///< air density [kg/m^3]
