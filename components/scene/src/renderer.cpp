@@ -272,10 +272,12 @@ ImageSphereTruth Renderer::render_sphere(TimeNs t, const std::string& name, bool
     v0 = std::min(v0, p->outline_centre_px.y() - rr);
     v1 = std::max(v1, p->outline_centre_px.y() + rr);
   }
-  const int iu0 = std::max(0, static_cast<int>(std::floor(u0))),
-            iu1 = std::min(width_ - 1, static_cast<int>(std::ceil(u1)));
-  const int iv0 = std::max(0, static_cast<int>(std::floor(v0))),
-            iv1 = std::min(height_ - 1, static_cast<int>(std::ceil(v1)));
+  // A sphere near the camera's side projects to an outline far beyond the image: clamp before the cast.
+  const auto to_px = [](double x, int size) { return static_cast<int>(std::clamp(x, -1.0, size + 1.0)); };
+  const int iu0 = std::max(0, to_px(std::floor(u0), width_)),
+            iu1 = std::min(width_ - 1, to_px(std::ceil(u1), width_));
+  const int iv0 = std::max(0, to_px(std::floor(v0), height_)),
+            iv1 = std::min(height_ - 1, to_px(std::ceil(v1), height_));
   const float r2 = static_cast<float>(radius_m * radius_m);
   const float inv_r = static_cast<float>(1.0 / radius_m);
   std::size_t visible_hits = 0;

@@ -184,6 +184,31 @@ TEST(Renderer, DeterministicAndTruthful) {
   EXPECT_GE(checked, 2);
 }
 
+// A ball beside the camera whose silhouette cone just grazes the image plane projects to an outline up to
+// ~1e9 px (the side robot of kick_series_side saw one): it renders without overflowing the pixel range
+// (UBSan), and the pixels it may cover are within the image.
+TEST(Renderer, ABallBesideTheCameraIsClippedToTheImage) {
+  sc::Scenario s = sc::load_scenario(scenario_path("keeper_lob"));
+  s.kicks.clear();
+  s.physics.gravity_mps2 = 0.0;
+  const sc::SceneSimulator probe(s);
+  const msl::geometry::Pose3 pose = probe.camera_pose(0);
+  const double d = 0.5, alpha = std::asin(s.ball.radius_m / d);
+  double largest = 0.0;
+  for (const double margin : {1e-2, 1e-4, 1e-6, 1e-8}) {
+    const double off = M_PI / 2 - alpha - margin;  // the outline's far edge `margin` short of 90 deg
+    s.ball.initial_position_m = pose.transform(d * Eigen::Vector3d(std::sin(off), 0.0, std::cos(off)));
+    const sc::SceneSimulator sim(s);
+    const sc::Renderer renderer(sim);
+    const auto f = renderer.render_frame(0);
+    ASSERT_EQ(f.bgr.cols, 640);
+    ASSERT_EQ(f.spheres.size(), 1u);
+    EXPECT_FALSE(f.spheres[0].inside_image);
+    if (f.spheres[0].in_front) largest = std::max(largest, f.spheres[0].projection.outline_radius_px);
+  }
+  EXPECT_GT(largest, 1e5);
+}
+
 TEST(DatasetExport, WritesTheDatasetLayout) {
   const sc::SceneSimulator sim(sc::load_scenario(scenario_path("moving_lob")));
   const auto dir = std::filesystem::temp_directory_path() / "msl_scene_export_test";
