@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "msl/geometry/sphere_outline.hpp"
 #include "msl/trajectory_estimator/chi_square.hpp"
 #include "msl/trajectory_estimator/measurement.hpp"
 
@@ -89,7 +90,7 @@ MeasurementStats measurement_stats(const RunResult& run) {
       const double range = to_ball.norm();
       if (!(range > radius_m)) continue;
       const Eigen::Vector3d axis = (f.camera_pose->rotation.inverse() * to_ball).normalized();
-      const auto silhouette = ball_detector::cone_outline_circle(camera, axis, std::asin(radius_m / range));
+      const auto silhouette = geometry::cone_outline_circle(camera, axis, std::asin(radius_m / range));
       te::BallCandidate bc;
       bc.u_px = c.u_px;
       bc.v_px = c.v_px;

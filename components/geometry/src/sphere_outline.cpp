@@ -48,25 +48,32 @@ std::optional<ImageCircle> cone_outline_circle(const PinholeCamera& camera, cons
   return ImageCircle{mean.x() + s(0), mean.y() + s(1), std::sqrt(r2)};
 }
 
-std::optional<ImageCone> cone_of_outline_circle(const PinholeCamera& camera, const ImageCircle& circle,
-                                                int points, int iterations) {
+std::optional<ImageCone> approximate_cone_of_circle(const PinholeCamera& camera, const ImageCircle& circle) {
   if (!std::isfinite(circle.u) || !std::isfinite(circle.v) || !(circle.radius > 0.0)) return std::nullopt;
-  const Eigen::Vector2d target(circle.u, circle.v);
-  const auto centre = camera.pixel_to_ray(target);
-  if (!centre) return std::nullopt;
-  // Start: the ray through the centre, and the mean angle to the rays through the four points a radius away.
+  const Eigen::Vector2d centre(circle.u, circle.v);
+  const auto ray = camera.pixel_to_ray(centre);
+  if (!ray) return std::nullopt;
   ImageCone cone;
-  cone.axis = centre->normalized();
+  cone.axis = ray->normalized();
   double alpha = 0.0;
   const Eigen::Vector2d offsets[4] = {
       {circle.radius, 0.0}, {-circle.radius, 0.0}, {0.0, circle.radius}, {0.0, -circle.radius}};
   for (const auto& o : offsets) {
-    const auto edge = camera.pixel_to_ray(target + o);
+    const auto edge = camera.pixel_to_ray(centre + o);
     if (!edge) return std::nullopt;
     alpha += std::atan2(cone.axis.cross(*edge).norm(), cone.axis.dot(*edge));
   }
   cone.half_angle_rad = 0.25 * alpha;
-  if (!(cone.half_angle_rad > 0.0 && cone.half_angle_rad < 1.5)) return std::nullopt;
+  if (!(cone.half_angle_rad > 1e-9 && cone.half_angle_rad < 1.5)) return std::nullopt;
+  return cone;
+}
+
+std::optional<ImageCone> cone_of_outline_circle(const PinholeCamera& camera, const ImageCircle& circle,
+                                                int points, int iterations) {
+  auto start = approximate_cone_of_circle(camera, circle);
+  if (!start) return std::nullopt;
+  ImageCone cone = *start;
+  const Eigen::Vector2d target(circle.u, circle.v);
   for (int it = 0; it < iterations; ++it) {
     const auto outline = cone_outline_circle(camera, cone.axis, cone.half_angle_rad, points);
     const auto axis_px = camera.project(cone.axis, 1e-3);

@@ -13,44 +13,32 @@ bool positive_finite(double x) { return std::isfinite(x) && x > 0.0; }
 
 // z(u, v, r) without covariance; false if a ray cannot be undistorted or the geometry is degenerate.
 // exact_outline: (u, v, r) is the outline circle of the ball's cone (what the detector reports), inverted
-// exactly; else the ray through (u, v) and the mean angle to the rays a radius away, which is off by
-// O(alpha^2) (up to 2.5 mrad close to the camera) and good enough for the Jacobian.
+// exactly; else its closed-form approximation, good enough for the Jacobian.
 bool compute_z(double u, double v, double r, const geometry::PinholeCamera& camera,
                const Eigen::Matrix3d& r_wc, DistanceModel model, double ball_radius_m, bool exact_outline,
                Eigen::Vector3d* z) {
   double dist = 0.0;
   Eigen::Vector3d d;
-  if (model == DistanceModel::kExactSphere && exact_outline) {
+  if (model == DistanceModel::kExactSphere) {
     // 16 outline points and 2 iterations: within 7e-6 rad of the cone (0.004 px), at 1.5 us more than the
-    // ray through (u, v) (bench_trajectory_estimator BM_MakeMeasurement).
-    const auto cone = geometry::cone_of_outline_circle(camera, geometry::ImageCircle{u, v, r}, 16, 2);
+    // closed form (bench_trajectory_estimator BM_MakeMeasurement).
+    const geometry::ImageCircle circle{u, v, r};
+    const auto cone = exact_outline ? geometry::cone_of_outline_circle(camera, circle, 16, 2)
+                                    : geometry::approximate_cone_of_circle(camera, circle);
     if (!cone) return false;
     d = r_wc * cone->axis;
     dist = ball_radius_m / std::sin(cone->half_angle_rad);
   } else {
+    // Paper eq. 5-6: the ray through (u, v); dist ~= R / (angh - angh_limit), angh_limit = world azimuth of
+    // the right edge point.
     const auto ray = camera.pixel_to_ray(Eigen::Vector2d(u, v));
-    if (!ray) return false;
+    const auto edge = camera.pixel_to_ray(Eigen::Vector2d(u + r, v));
+    if (!ray || !edge) return false;
     d = r_wc * *ray;
-    if (model == DistanceModel::kExactSphere) {
-      const Eigen::Vector2d offsets[4] = {{r, 0.0}, {-r, 0.0}, {0.0, r}, {0.0, -r}};
-      double alpha = 0.0;
-      for (const auto& o : offsets) {
-        const auto edge = camera.pixel_to_ray(Eigen::Vector2d(u, v) + o);
-        if (!edge) return false;
-        alpha += std::atan2(ray->cross(*edge).norm(), ray->dot(*edge));
-      }
-      alpha *= 0.25;
-      if (!(alpha > 1e-9 && alpha < 1.5)) return false;
-      dist = ball_radius_m / std::sin(alpha);
-    } else {
-      // Paper eq. 6: dist ~= R / (angh - angh_limit), angh_limit = world azimuth of the right edge point.
-      const auto edge = camera.pixel_to_ray(Eigen::Vector2d(u + r, v));
-      if (!edge) return false;
-      const Eigen::Vector3d de = r_wc * *edge;
-      const double dh = wrap_angle(std::atan2(d.y(), d.x()) - std::atan2(de.y(), de.x()));
-      if (!(std::abs(dh) > 1e-9)) return false;
-      dist = ball_radius_m / std::abs(dh);
-    }
+    const Eigen::Vector3d de = r_wc * *edge;
+    const double dh = wrap_angle(std::atan2(d.y(), d.x()) - std::atan2(de.y(), de.x()));
+    if (!(std::abs(dh) > 1e-9)) return false;
+    dist = ball_radius_m / std::abs(dh);
   }
   const double angv = std::asin(std::clamp(d.z(), -1.0, 1.0));
   const double angh = std::atan2(d.y(), d.x());

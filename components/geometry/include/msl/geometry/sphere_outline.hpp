@@ -34,6 +34,11 @@ void tangent_basis(const Eigen::Vector3d& axis, Eigen::Vector3d* e1, Eigen::Vect
 std::optional<ImageCircle> cone_outline_circle(const PinholeCamera& camera, const Eigen::Vector3d& axis,
                                                double half_angle_rad, int points = 32);
 
+/// The closed-form start of the inverse: the ray through the circle's centre, and the mean angle between it
+/// and the rays through the four points a radius away (off by O(half-angle^2): up to 2.5 mrad at 1.2-3 m).
+/// None if a ray cannot be undistorted or the half-angle is not in (1e-9, 1.5) rad.
+std::optional<ImageCone> approximate_cone_of_circle(const PinholeCamera& camera, const ImageCircle& circle);
+
 /// The cone whose outline circle (cone_outline_circle with `points`) is `circle`: the inverse, by fixed-point
 /// iteration from the ray through the circle's centre (that ray misses the sphere's centre by up to 2.5 mrad
 /// at 1.2-3 m off the axis, 0.6 mrad beyond; three iterations bring both angles within 1e-6 rad). None if a
